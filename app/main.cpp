@@ -1,0 +1,204 @@
+// The boomsph command: thin front end over the library.
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "boomsph/case.hpp"
+#include "boomsph/error.hpp"
+#include "boomsph/output.hpp"
+#include "boomsph/probe.hpp"
+#include "boomsph/runner.hpp"
+#include "boomsph/simulation.hpp"
+#include "boomsph/tools.hpp"
+
+namespace fs = std::filesystem;
+using namespace boomsph;
+
+namespace {
+
+int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
+  try {
+    const Case c = load_case(path, sets);
+    Simulation sim(c);
+    std::size_t walls = 0, bodies = 0;
+    for (auto k : sim.particles().kind) walls += k == 1, bodies += k == 2;
+    fmt::print("{}: ok\n  case {}\n  dx = {} m, h = {} m, kernel {}\n  {} particles: {} fluid, {} wall, {} body\n"
+               "  sound speed {:.4g} m/s, end time {} s\n",
+               path, c.name, c.dx, c.h(), kernel_name(c.kernel), sim.particles().size(), sim.fluid_count(), walls,
+               bodies, sim.sound_speed(), c.t_end);
+    return 0;
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "boomsph: error: {}\n", e.what());
+    return 2;
+  }
+}
+
+std::vector<std::pair<double, double>> parse_points(const std::string& s) {
+  std::vector<std::pair<double, double>> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ';')) {
+    if (item.find_first_not_of(" \t") == std::string::npos) continue;
+    const auto comma = item.find(',');
+    if (comma == std::string::npos) throw CaseError(fmt::format("--points: '{}' is not x,y", item));
+    try {
+      std::size_t p1 = 0, p2 = 0;
+      const std::string a = item.substr(0, comma), b = item.substr(comma + 1);
+      const double x = std::stod(a, &p1), y = std::stod(b, &p2);
+      if (a.find_first_not_of(" \t", p1) != std::string::npos || b.find_first_not_of(" \t", p2) != std::string::npos ||
+          !std::isfinite(x) || !std::isfinite(y))
+        throw std::invalid_argument("bad");
+      out.emplace_back(x, y);
+    } catch (const std::exception&) {
+      throw CaseError(fmt::format("--points: '{}' is not x,y", item));
+    }
+  }
+  if (out.empty()) throw CaseError("--points: no point given (\"x,y;x,y\")");
+  return out;
+}
+
+int cmd_measure(const std::string& dir, const std::string& points, const std::string& fields, const std::string& out) {
+  try {
+    const auto pts = parse_points(points);
+    std::vector<std::string> names;
+    {
+      std::stringstream ss(fields);
+      std::string f;
+      while (std::getline(ss, f, ','))
+        if (!f.empty()) names.push_back(f);
+    }
+    if (names.empty()) throw CaseError("--fields: no field given");
+    for (const auto& f : names)
+      if (f != "p" && f != "rho" && f != "vel")
+        throw CaseError(fmt::format("--fields: unknown field '{}' (p, rho, vel)", f));
+    const std::string pvd = dir + "/snapshots.pvd";
+    if (!fs::exists(pvd)) throw IoError(fmt::format("{}: not found ({} holds no snapshots)", pvd, dir));
+    // the smoothing length and kernel of the run
+    std::vector<std::string> sets;
+    {
+      std::ifstream rj(dir + "/run.json");
+      std::string all((std::istreambuf_iterator<char>(rj)), std::istreambuf_iterator<char>());
+      auto j = nlohmann::json::parse(all, nullptr, false);
+      if (!j.is_discarded()) sets = j.value("overrides", std::vector<std::string>{});
+    }
+    const Case c = load_case(dir + "/case.toml", sets);
+    const Kernel K(c.kernel, c.h());
+    std::string csv = "t,x,y";
+    for (const auto& f : names) {
+      csv += ',';
+      csv += f == "vel" ? std::string("velx,vely") : f;
+    }
+    csv += "\n";
+    for (const auto& [t, file] : read_pvd(pvd)) {
+      const Snapshot s = read_vtu(dir + "/" + file);
+      const std::size_t n = s.x.size();
+      std::vector<double> vol(n);
+      std::vector<std::uint8_t> use(n);
+      const auto& kind = s.scalars.at("kind");
+      const auto& mass = s.scalars.at("mass");
+      const auto& rho = s.scalars.at("rho");
+      for (std::size_t i = 0; i < n; ++i) {
+        vol[i] = mass[i] / rho[i];
+        use[i] = kind[i] == 0;
+      }
+      const Interpolator I(s.x, s.y, vol, use, K);
+      for (const auto& [x, y] : pts) {
+        csv += fmt::format("{:.9g},{:.9g},{:.9g}", t, x, y);
+        for (const auto& f : names) {
+          auto val = [&](const char* key) {
+            const double v = I.at(x, y, s.scalars.at(key));
+            return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("nan");
+          };
+          csv += ',';
+          if (f == "vel") csv += val("velx") + "," + val("vely");
+          else csv += val(f.c_str());
+        }
+        csv += "\n";
+      }
+    }
+    if (out.empty() || out == "-") fmt::print("{}", csv);
+    else write_file_atomic(out, csv);
+    return 0;
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "boomsph: error: {}\n", e.what());
+    return 2;
+  } catch (const IoError& e) {
+    fmt::print(stderr, "boomsph: file error: {}\n", e.what());
+    return 4;
+  } catch (const std::out_of_range&) {
+    fmt::print(stderr, "boomsph: file error: {}: a snapshot lacks a field (kind, mass, rho, p, vel)\n", dir);
+    return 4;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"boomsph: oil-spill containment by floating booms with multi-phase SPH (Yang & Liu 2013)\n"
+               "Documentation: README.md, docs/case-format.md, docs/equations.md"};
+  app.set_version_flag("--version", "boomsph " + version());
+  app.require_subcommand(1);
+  int threads = 0;
+  app.add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+
+  // run
+  auto* run = app.add_subcommand("run", "Run a case file into an output folder");
+  RunOptions ro;
+  bool no_progress = false;
+  run->add_option("case", ro.case_path, "Case file (TOML)")->required();
+  run->add_option("--out,-o", ro.out_dir, "Output folder")->required();
+  run->add_option("--set", ro.overrides, "Override a case value: section.key=value (repeatable)");
+  run->add_flag("--force", ro.force, "Overwrite an output folder that holds another run");
+  run->add_flag("--no-progress", no_progress, "No progress line");
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  run->add_option("--stop-after-steps", ro.stop_after_steps, "Testing: stop as if by SIGTERM after N steps")
+      ->group("");
+
+  // resume
+  auto* res = app.add_subcommand("resume", "Continue a stopped run from its last checkpoint");
+  std::string res_dir;
+  long res_stop = 0;
+  res->add_option("dir", res_dir, "Run folder")->required();
+  res->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  res->add_flag("--no-progress", no_progress, "No progress line");
+  res->add_option("--stop-after-steps", res_stop, "Testing: stop as if by SIGTERM after N steps")->group("");
+
+  // check
+  auto* chk = app.add_subcommand("check", "Load a case, build its particles and report; runs nothing");
+  std::string chk_case;
+  std::vector<std::string> chk_sets;
+  chk->add_option("case", chk_case, "Case file")->required();
+  chk->add_option("--set", chk_sets, "Override a case value: section.key=value");
+
+  // measure
+  auto* mea = app.add_subcommand("measure", "Interpolate snapshot fields at points, at every snapshot time (CSV)");
+  std::string mea_dir, mea_points, mea_fields = "p,vel,rho", mea_out;
+  mea->add_option("dir", mea_dir, "Run folder")->required();
+  mea->add_option("--points", mea_points, "Points \"x,y;x,y;...\"")->required();
+  mea->add_option("--fields", mea_fields, "Fields: p, rho, vel (comma-separated)");
+  mea->add_option("--output,-o", mea_out, "CSV file (default: standard output)");
+
+  add_tool_subcommands(app, threads);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (threads > 0) omp_set_num_threads(threads);
+  if (*run) {
+    ro.threads = threads;
+    ro.progress = !no_progress;
+    return run_case(ro);
+  }
+  if (*res) return resume_run(res_dir, threads, !no_progress, res_stop);
+  if (*chk) return cmd_check(chk_case, chk_sets);
+  if (*mea) return cmd_measure(mea_dir, mea_points, mea_fields, mea_out);
+  return run_tool_subcommands(app, threads);
+}

@@ -1,0 +1,55 @@
+#pragma once
+// Oil accounting and boom failure (SPEC 4): where the oil is relative to the boom, and how
+// the oil that escaped got past it.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "boomsph/simulation.hpp"
+
+namespace boomsph {
+
+enum class FailureMode { Entrainment = 0, Drainage, CriticalAccumulation, SplashOver, Planing };
+constexpr int kFailureModes = 5;
+const char* failure_mode_name(FailureMode m);
+
+struct OilAccount {
+  double released = 0;      // oil volume (m^2 per metre) created so far, initial slicks included
+  double not_released = 0;  // still to come from the inlet
+  double contained = 0;     // in front of the boom (the side it moves toward)
+  double escaped = 0;       // behind the boom
+  double escaped_fraction = 0;
+  double mass_error = 0;    // |oil mass now - (initial + created)| / (initial + created)
+};
+
+class OilTracker {
+public:
+  explicit OilTracker(const Simulation& sim);
+  /// Call after every step: records first crossings and classifies them.
+  void update(const Simulation& sim);
+  OilAccount account(const Simulation& sim) const;
+
+  bool active() const { return active_; }
+  double transient_end() const { return t_contact_ < 0 ? -1 : t_contact_ + transient_; }
+  double escaped_after_transient() const { return escaped_late_; }
+  const std::array<double, kFailureModes>& mode_volume() const { return mode_volume_; }
+  double t_contact() const { return t_contact_; }
+  double failure_time() const { return failure_time_; }
+  /// Modes that account for at least 10% of the classified escaped oil, largest first.
+  std::vector<std::string> modes() const;
+  bool failed() const { return failure_time_ >= 0; }
+
+  // checkpointing
+  std::vector<std::uint8_t> crossed;  // by particle id
+  std::array<double, kFailureModes> mode_volume_{};
+  double escaped_late_ = 0, t_contact_ = -1, failure_time_ = -1;
+
+private:
+  bool active_ = false;
+  double transient_ = 2.0;
+  double threshold_ = 0.05;
+  int water_ = 0;
+  double initial_oil_mass_ = 0;
+};
+
+}  // namespace boomsph

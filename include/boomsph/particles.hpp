@@ -1,0 +1,57 @@
+#pragma once
+// Particles as structure-of-arrays. Every per-particle field is one flat array; the
+// arrays are permuted together when the neighbour search reorders particles by cell.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace boomsph {
+
+enum class Kind : std::uint8_t { Fluid = 0, Wall = 1, Body = 2 };
+
+struct Particles {
+  // state
+  std::vector<double> x, y, vx, vy, rho, mass;
+  // derived / rates
+  std::vector<double> p, drho, ax, ay;
+  // density at the half step of the integrator
+  std::vector<double> rhoh;
+  // reaction of the fluid on a wall or body particle, eq. (21) (force, N per metre)
+  std::vector<double> fx, fy;
+  // body-frame coordinates of a body particle (unused for others)
+  std::vector<double> lx, ly;
+  // Reynolds stress R (eq. 7) per particle: xx, xy, yy; eddy viscosity
+  std::vector<double> rxx, rxy, ryy, nut;
+  // kernel sum  sum_b W_ab V_b  of eq. (19), for the free-surface rule and output
+  std::vector<double> wsum;
+  std::vector<std::int32_t> id;
+  std::vector<std::int16_t> phase;  // fluid phase index; -1 for walls and bodies
+  std::vector<std::uint8_t> kind;   // Kind
+  std::vector<std::int16_t> body;   // body index, -1 if none
+
+  std::size_t size() const { return x.size(); }
+  void reserve(std::size_t n);
+  /// Append a particle; derived fields start at zero. Returns its index.
+  std::size_t add(double x_, double y_, double vx_, double vy_, double rho_, double mass_,
+                  int phase_, Kind kind_, int body_ = -1);
+  /// Reorder every array: new[i] = old[order[i]].
+  void permute(const std::vector<std::uint32_t>& order);
+  /// Remove the particles whose flag is set (keeps order of the rest).
+  void remove_if(const std::vector<std::uint8_t>& drop);
+  bool is_fluid(std::size_t i) const { return kind[i] == static_cast<std::uint8_t>(Kind::Fluid); }
+  /// Bytes held by the particle arrays (capacity, not size).
+  std::size_t bytes() const;
+
+  template <class F> void for_each_double_array(F&& f) {
+    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &lx, &ly, &rxx,
+                    &rxy, &ryy, &nut, &wsum})
+      f(*a);
+  }
+  template <class F> void for_each_double_array(F&& f) const {
+    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &lx, &ly, &rxx,
+                    &rxy, &ryy, &nut, &wsum})
+      f(*a);
+  }
+};
+
+}  // namespace boomsph

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages boomsph needs to build, test and draw. Idempotent.
+set -euo pipefail
+PKGS=(cmake g++ make libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+      libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
+      python3-vtk9 python3-numpy python3-matplotlib)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,135 @@
+#include "boomsph/oil.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace boomsph {
+
+const char* failure_mode_name(FailureMode m) {
+  switch (m) {
+    case FailureMode::Entrainment: return "entrainment";
+    case FailureMode::Drainage: return "drainage";
+    case FailureMode::CriticalAccumulation: return "critical_accumulation";
+    case FailureMode::SplashOver: return "splash_over";
+    case FailureMode::Planing: return "planing";
+  }
+  return "?";
+}
+
+OilTracker::OilTracker(const Simulation& sim) {
+  const Case& c = sim.config();
+  water_ = c.phase_index("water");
+  active_ = c.boom.enabled && water_ >= 0;
+  transient_ = c.failure.transient >= 0 ? c.failure.transient : 2.0;
+  threshold_ = c.failure.threshold;
+  for (std::size_t p = 0; p < c.phases.size(); ++p)
+    if (static_cast<int>(p) != water_) initial_oil_mass_ += sim.initial_phase_mass(static_cast<int>(p));
+}
+
+namespace {
+const Body* boom_of(const Simulation& sim) {
+  for (const auto& b : sim.bodies())
+    if (b.type == Body::Type::Boom) return &b;
+  return nullptr;
+}
+}  // namespace
+
+void OilTracker::update(const Simulation& sim) {
+  if (!active_) return;
+  const Body* b = boom_of(sim);
+  if (!b) return;
+  const Case& c = sim.config();
+  const Particles& P = sim.particles();
+  const double x_trail = b->xc + b->x_trail_local;
+  const double x_face = b->xc - 0.5 * c.boom.float_width;
+  const double y_float_bottom = b->yc - 0.5 * c.boom.float_height;
+  const double t = sim.time();
+  std::vector<std::size_t> fresh;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i) || P.phase[i] == water_) continue;
+    const auto id = static_cast<std::size_t>(P.id[i]);
+    if (id >= crossed.size()) crossed.resize(id + 1024, 0);
+    if (t_contact_ < 0 && P.x[i] < x_trail && x_face - P.x[i] < 0.2) t_contact_ = t;
+    if (!crossed[id] && P.x[i] > x_trail) fresh.push_back(i);
+  }
+  if (fresh.empty()) return;
+  // head thickness of the contained slick within 0.5 m in front of the boom
+  double ytop = -1e300, ybot = 1e300;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i) || P.phase[i] == water_) continue;
+    if (P.x[i] <= x_face && P.x[i] > x_face - 0.5) {
+      ytop = std::max(ytop, P.y[i]);
+      ybot = std::min(ybot, P.y[i]);
+    }
+  }
+  const double head = ytop > ybot ? ytop - ybot + c.dx : 0.0;
+  const double skirt_tip = b->yc + b->y_skirt_local;
+  const double draft_now = c.boom.waterline - skirt_tip;
+  const double support2 = sim.kernel().support() * sim.kernel().support();
+  for (std::size_t i : fresh) {
+    crossed[static_cast<std::size_t>(P.id[i])] = 1;
+    const double vol = P.mass[i] / sim.rho0()[static_cast<std::size_t>(P.phase[i])];
+    FailureMode m;
+    if (P.y[i] > y_float_bottom) {
+      m = FailureMode::SplashOver;
+    } else if (c.boom.skirt_angle_deg > 15.0 || draft_now < 0.75 * b->draft) {
+      m = FailureMode::Planing;
+    } else if (head >= 0.8 * draft_now) {
+      m = FailureMode::CriticalAccumulation;
+    } else {
+      int near = 0;
+      for (std::size_t j = 0; j < P.size(); ++j) {
+        if (j == i || !P.is_fluid(j) || P.phase[j] == water_) continue;
+        const double rx = P.x[j] - P.x[i], ry = P.y[j] - P.y[i];
+        if (rx * rx + ry * ry < support2) ++near;
+      }
+      m = near < 3 ? FailureMode::Entrainment : FailureMode::Drainage;
+    }
+    mode_volume_[static_cast<std::size_t>(m)] += vol;
+    if (t_contact_ >= 0 && t > t_contact_ + transient_) escaped_late_ += vol;
+  }
+  if (failure_time_ < 0) {
+    const OilAccount a = account(sim);
+    if (a.released > 0 && escaped_late_ / a.released > threshold_) failure_time_ = t;
+  }
+}
+
+OilAccount OilTracker::account(const Simulation& sim) const {
+  OilAccount a;
+  const Case& c = sim.config();
+  const Particles& P = sim.particles();
+  const Body* b = active_ ? boom_of(sim) : nullptr;
+  const double x_trail = b ? b->xc + b->x_trail_local : 1e300;
+  double mass = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i) || P.phase[i] == water_) continue;
+    const double vol = P.mass[i] / sim.rho0()[static_cast<std::size_t>(P.phase[i])];
+    mass += P.mass[i];
+    a.released += vol;
+    if (P.x[i] > x_trail) a.escaped += vol;
+    else a.contained += vol;
+  }
+  if (c.inlet.enabled && sim.time() <= c.inlet.duration) {
+    const double rho = sim.rho0()[static_cast<std::size_t>(c.inlet.phase)];
+    a.not_released = std::max(0.0, (sim.inlet_mass_planned() - sim.inlet_mass_released()) / rho);
+  }
+  a.escaped_fraction = a.released > 0 ? a.escaped / a.released : 0.0;
+  const double expect = initial_oil_mass_ + sim.inlet_mass_released();
+  a.mass_error = expect > 0 ? std::abs(mass - expect) / expect : 0.0;
+  return a;
+}
+
+std::vector<std::string> OilTracker::modes() const {
+  std::vector<std::string> out;
+  if (!failed()) return out;
+  double total = 0;
+  for (double v : mode_volume_) total += v;
+  std::vector<int> idx{0, 1, 2, 3, 4};
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return mode_volume_[a] > mode_volume_[b]; });
+  for (int k : idx)
+    if (total > 0 && mode_volume_[static_cast<std::size_t>(k)] >= 0.1 * total)
+      out.emplace_back(failure_mode_name(static_cast<FailureMode>(k)));
+  return out;
+}
+
+}  // namespace boomsph

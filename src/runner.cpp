@@ -1,0 +1,497 @@
+#include "boomsph/runner.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "boomsph/case.hpp"
+#include "boomsph/error.hpp"
+#include "boomsph/oil.hpp"
+#include "boomsph/output.hpp"
+#include "boomsph/probe.hpp"
+#include "boomsph/render.hpp"
+#include "boomsph/simulation.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace boomsph {
+
+std::string version() { return BOOMSPH_VERSION; }
+
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int s) { g_signal.store(s); }
+
+struct RunState {
+  double next_output = 0;
+  long output_index = 0;
+  std::vector<std::pair<double, std::string>> pvd;
+  std::vector<std::string> csv_rows;
+  double wall_before = 0;  // wall seconds of earlier segments (resume)
+  long steps_before = 0;
+  std::vector<double> pictures_done;
+};
+
+// ---------- checkpoint ----------
+constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '1'};
+
+struct Writer {
+  std::string buf;
+  template <class T> void pod(const T& v) { buf.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  template <class T> void vec(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    if (!v.empty()) buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void str(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    buf += s;
+  }
+};
+struct Reader {
+  const std::string& buf;
+  std::size_t pos = 0;
+  std::string file;
+  void need(std::size_t n) {
+    if (pos + n > buf.size()) throw IoError(fmt::format("{}: checkpoint is truncated or corrupt", file));
+  }
+  template <class T> T pod() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, buf.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  template <class T> std::vector<T> vec() {
+    const auto n = pod<std::uint64_t>();
+    if (n > buf.size()) throw IoError(fmt::format("{}: checkpoint is corrupt", file));
+    need(n * sizeof(T));
+    std::vector<T> v(n);
+    if (n) std::memcpy(v.data(), buf.data() + pos, n * sizeof(T));
+    pos += n * sizeof(T);
+    return v;
+  }
+  std::string str() {
+    const auto n = pod<std::uint64_t>();
+    need(n);
+    std::string s = buf.substr(pos, n);
+    pos += n;
+    return s;
+  }
+};
+
+void write_checkpoint(const std::string& dir, const Simulation& sim, const OilTracker& oil, const RunState& st,
+                      double wall_now) {
+  Writer w;
+  w.buf.append(kMagic, 8);
+  w.pod(sim.time());
+  w.pod(sim.steps());
+  w.pod(sim.dt());
+  w.pod(sim.next_id());
+  w.pod(sim.inlet_mass_released());
+  w.pod(sim.inlet_row_y());
+  const Particles& P = sim.particles();
+  P.for_each_double_array([&](const std::vector<double>& a) { w.vec(a); });
+  w.vec(P.id);
+  w.vec(P.phase);
+  w.vec(P.kind);
+  w.vec(P.body);
+  w.pod<std::uint64_t>(sim.bodies().size());
+  for (const auto& b : sim.bodies()) {
+    w.pod(b.xc), w.pod(b.yc), w.pod(b.theta), w.pod(b.vx), w.pod(b.vy), w.pod(b.omega);
+    w.pod(b.fx), w.pod(b.fy), w.pod(b.torque);
+  }
+  std::vector<double> pm;
+  for (std::size_t p = 0; p < sim.config().phases.size(); ++p) pm.push_back(sim.initial_phase_mass(static_cast<int>(p)));
+  w.vec(pm);
+  w.vec(oil.crossed);
+  for (double v : oil.mode_volume_) w.pod(v);
+  w.pod(oil.escaped_late_), w.pod(oil.t_contact_), w.pod(oil.failure_time_);
+  w.pod(st.next_output);
+  w.pod(st.output_index);
+  w.pod<std::uint64_t>(st.pvd.size());
+  for (const auto& [t, f] : st.pvd) w.pod(t), w.str(f);
+  w.pod<std::uint64_t>(st.csv_rows.size());
+  w.pod(wall_now);
+  w.vec(st.pictures_done);
+  write_file_atomic(dir + "/checkpoint.bin", w.buf);
+}
+
+void read_checkpoint(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st) {
+  const std::string path = dir + "/checkpoint.bin";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(fmt::format("{}: no checkpoint to resume from", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string buf = ss.str();
+  Reader r{buf, 0, path};
+  r.need(8);
+  if (std::memcmp(buf.data(), kMagic, 8) != 0) throw IoError(fmt::format("{}: not a boomsph checkpoint", path));
+  r.pos = 8;
+  const double t = r.pod<double>();
+  const long steps = r.pod<long>();
+  const double dt = r.pod<double>();
+  const long next_id = r.pod<long>();
+  const double inlet_rel = r.pod<double>();
+  const double inlet_row = r.pod<double>();
+  Particles& P = sim.particles();
+  P.for_each_double_array([&](std::vector<double>& a) { a = r.vec<double>(); });
+  P.id = r.vec<std::int32_t>();
+  P.phase = r.vec<std::int16_t>();
+  P.kind = r.vec<std::uint8_t>();
+  P.body = r.vec<std::int16_t>();
+  const std::size_t n = P.id.size();
+  bool ok = P.phase.size() == n && P.kind.size() == n && P.body.size() == n;
+  P.for_each_double_array([&](std::vector<double>& a) { ok = ok && a.size() == n; });
+  if (!ok) throw IoError(fmt::format("{}: checkpoint arrays disagree in length", path));
+  std::vector<Body> bodies = sim.bodies();
+  const auto nb = r.pod<std::uint64_t>();
+  if (nb != bodies.size()) throw IoError(fmt::format("{}: checkpoint does not match the case (bodies)", path));
+  for (auto& b : bodies) {
+    b.xc = r.pod<double>(), b.yc = r.pod<double>(), b.theta = r.pod<double>();
+    b.vx = r.pod<double>(), b.vy = r.pod<double>(), b.omega = r.pod<double>();
+    b.fx = r.pod<double>(), b.fy = r.pod<double>(), b.torque = r.pod<double>();
+  }
+  const auto pm = r.vec<double>();
+  oil.crossed = r.vec<std::uint8_t>();
+  for (double& v : oil.mode_volume_) v = r.pod<double>();
+  oil.escaped_late_ = r.pod<double>(), oil.t_contact_ = r.pod<double>(), oil.failure_time_ = r.pod<double>();
+  st.next_output = r.pod<double>();
+  st.output_index = r.pod<long>();
+  const auto np = r.pod<std::uint64_t>();
+  st.pvd.clear();
+  for (std::uint64_t k = 0; k < np; ++k) {
+    const double tt = r.pod<double>();
+    st.pvd.emplace_back(tt, r.str());
+  }
+  const auto rows = r.pod<std::uint64_t>();
+  st.wall_before = r.pod<double>();
+  st.pictures_done = r.vec<double>();
+  st.steps_before = steps;
+  // keep exactly the rows that were written when the checkpoint was taken
+  std::ifstream csv(dir + "/timeseries.csv");
+  std::string line;
+  st.csv_rows.clear();
+  std::getline(csv, line);  // header
+  while (st.csv_rows.size() < rows && std::getline(csv, line)) st.csv_rows.push_back(line);
+  if (st.csv_rows.size() != rows)
+    throw IoError(fmt::format("{}/timeseries.csv: has fewer rows than the checkpoint records", dir));
+  sim.restore(t, steps, dt, next_id, inlet_rel, inlet_row, bodies, pm);
+}
+
+// ---------- one output ----------
+std::string csv_header(const Case& c, bool flume) {
+  std::string h = "t";
+  for (const auto& g : c.gauges) {
+    h += ',';
+    h += g.name;
+  }
+  h += ",step,dt,kinetic_energy,fluid_particles";
+  if (flume)
+    h += ",oil_released,oil_not_released,oil_contained,oil_escaped,oil_escaped_fraction,oil_mass_error,boom_x,boom_y,"
+         "boom_vy,boom_fx,boom_fy";
+  return h;
+}
+
+std::string fmtnum(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("nan"); }
+
+std::string csv_row(const Simulation& sim, const OilTracker& oil) {
+  const Case& c = sim.config();
+  const Particles& P = sim.particles();
+  std::string row = fmtnum(sim.time());
+  if (!c.gauges.empty()) {
+    std::vector<double> vol(P.size());
+    std::vector<std::uint8_t> use(P.size());
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      vol[i] = P.mass[i] / P.rho[i];
+      use[i] = P.is_fluid(i);
+    }
+    const Interpolator I(P.x, P.y, vol, use, sim.kernel());
+    for (const auto& g : c.gauges) {
+      double v = std::numeric_limits<double>::quiet_NaN();
+      switch (g.type) {
+        case GaugeDef::Type::Pressure: v = I.at(g.point[0], g.point[1], P.p); break;
+        case GaugeDef::Type::Elevation: v = I.elevation(g.x); break;
+        case GaugeDef::Type::Front: {
+          double xm = -1e300;
+          for (std::size_t i = 0; i < P.size(); ++i)
+            if (P.is_fluid(i) && P.phase[i] == g.phase) xm = std::max(xm, P.x[i]);
+          if (xm > -1e300) v = xm;
+          break;
+        }
+      }
+      row += ',';
+      row += fmtnum(v);
+    }
+  }
+  double ke = 0;
+  std::size_t nf = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i)) {
+      ke += 0.5 * P.mass[i] * (P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i]);
+      ++nf;
+    }
+  row += fmt::format(",{},{},{},{}", sim.steps(), fmtnum(sim.dt()), fmtnum(ke), nf);
+  if (oil.active()) {
+    const OilAccount a = oil.account(sim);
+    const Body* b = nullptr;
+    for (const auto& bb : sim.bodies())
+      if (bb.type == Body::Type::Boom) b = &bb;
+    row += fmt::format(",{},{},{},{},{},{}", fmtnum(a.released), fmtnum(a.not_released), fmtnum(a.contained),
+                       fmtnum(a.escaped), fmtnum(a.escaped_fraction), fmtnum(a.mass_error));
+    row += fmt::format(",{},{},{},{},{}", fmtnum(b->xc), fmtnum(b->yc), fmtnum(b->vy), fmtnum(b->fx), fmtnum(b->fy));
+  }
+  return row;
+}
+
+void write_csv(const std::string& dir, const Case& c, bool flume, const std::vector<std::string>& rows) {
+  std::string s = csv_header(c, flume) + "\n";
+  for (const auto& r : rows) s += r + "\n";
+  write_file_atomic(dir + "/timeseries.csv", s);
+}
+
+bool boom_done(const Simulation& sim) {
+  if (!sim.config().boom.enabled) return false;
+  for (const auto& b : sim.bodies())
+    if (b.type == Body::Type::Boom) {
+      const double s = sim.config().boom.speed;
+      if (s > 0 && b.xc <= sim.config().boom.x_end) return true;
+      if (s < 0 && b.xc >= sim.config().boom.x_end) return true;
+    }
+  return false;
+}
+
+json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& st, double wall, int threads,
+                  const std::string& status) {
+  const Case& c = sim.config();
+  json j;
+  j["case"] = c.name;
+  j["case_file"] = c.file;
+  j["version"] = version();
+  j["status"] = status;
+  j["particles"] = sim.particles().size();
+  j["fluid_particles"] = sim.fluid_count();
+  j["steps"] = sim.steps();
+  j["simulated_time"] = sim.time();
+  j["wall_seconds"] = wall;
+  const long steps_here = sim.steps() - st.steps_before;
+  (void)steps_here;
+  j["particle_steps_per_second"] = wall > 0 ? static_cast<double>(sim.fluid_count()) * static_cast<double>(sim.steps()) / wall : 0.0;
+  j["threads"] = threads;
+  j["dx"] = c.dx;
+  j["h"] = c.h();
+  j["kernel"] = kernel_name(c.kernel);
+  j["sound_speed"] = sim.sound_speed();
+  j["snapshots"] = st.pvd.size();
+  const auto& tm = sim.times();
+  j["phase_seconds"] = {{"neighbour_search", tm.neighbour}, {"interactions", tm.interaction},
+                        {"integration", tm.integration}, {"bodies", tm.bodies}, {"output", tm.output}};
+  if (oil.active()) {
+    const OilAccount a = oil.account(sim);
+    j["oil_released"] = a.released;
+    j["oil_contained"] = a.contained;
+    j["oil_escaped"] = a.escaped;
+    j["oil_escaped_fraction"] = a.escaped_fraction;
+    j["oil_escaped_after_transient"] = oil.escaped_after_transient();
+    j["oil_mass_error"] = a.mass_error;
+    j["failed"] = oil.failed();
+    j["failure_mode"] = oil.modes();
+    j["failure_time"] = oil.failed() ? json(oil.failure_time()) : json(nullptr);
+    j["transient_end"] = oil.transient_end() >= 0 ? json(oil.transient_end()) : json(nullptr);
+    json mv;
+    for (int k = 0; k < kFailureModes; ++k)
+      mv[failure_mode_name(static_cast<FailureMode>(k))] = oil.mode_volume()[static_cast<std::size_t>(k)];
+    j["escaped_volume_by_mode"] = mv;
+    for (const auto& b : sim.bodies())
+      if (b.type == Body::Type::Boom) {
+        j["boom_mass"] = b.mass;
+        j["boom_draft"] = b.draft;
+        j["boom_x"] = b.xc;
+        j["boom_y"] = b.yc;
+      }
+  }
+  return j;
+}
+
+int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st, int threads, bool progress,
+         long stop_after_steps) {
+  const Case& c = sim.config();
+  const bool flume = oil.active();
+  const bool tty = progress && ::isatty(STDOUT_FILENO);
+  const auto t_start = std::chrono::steady_clock::now();
+  auto wall = [&] {
+    return st.wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  };
+  const double ck_interval = c.checkpoint_interval > 0 ? c.checkpoint_interval : c.t_end / 10.0;
+  double next_ck = (std::floor(sim.time() / ck_interval + 1e-9) + 1) * ck_interval;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  g_signal.store(0);
+  double last_print = -1;
+  long steps_this = 0;
+  fs::create_directories(dir + "/snapshots");
+
+  auto do_output = [&] {
+    const double t0 = omp_get_wtime();
+    const std::string name = fmt::format("snapshots/snap_{:05d}.vtu", st.output_index);
+    if (c.snapshots) {
+      write_vtu(dir + "/" + name, sim.particles(), sim.time());
+      st.pvd.emplace_back(sim.time(), name);
+      write_pvd(dir + "/snapshots.pvd", st.pvd);
+    }
+    st.csv_rows.push_back(csv_row(sim, oil));
+    write_csv(dir, c, flume, st.csv_rows);
+    render_run_pictures(dir, sim, st.output_index, st.pictures_done);
+    ++st.output_index;
+    st.next_output = static_cast<double>(st.output_index) * c.output_interval;
+    const_cast<StepTimes&>(sim.times()).output += omp_get_wtime() - t0;
+  };
+
+  if (st.output_index == 0) do_output();
+  const double eps = 1e-9 * c.t_end;
+  while (sim.time() < c.t_end - eps && !boom_done(sim)) {
+    if (c.max_steps > 0 && sim.steps() >= c.max_steps) break;
+    const double cap = std::min(st.next_output, c.t_end) - sim.time();
+    sim.step(cap > eps ? cap : 0);
+    oil.update(sim);
+    ++steps_this;
+    if (sim.time() >= st.next_output - eps) do_output();
+    if (sim.time() >= next_ck - eps) {
+      write_checkpoint(dir, sim, oil, st, wall());
+      next_ck += ck_interval;
+    }
+    if (stop_after_steps > 0 && steps_this >= stop_after_steps) g_signal.store(SIGTERM);
+    const int sig = g_signal.load();
+    if (sig != 0) {
+      write_checkpoint(dir, sim, oil, st, wall());
+      write_file_atomic(dir + "/summary.json",
+                        summary_json(sim, oil, st, wall(), threads, "interrupted").dump(2) + "\n");
+      if (tty) fmt::print("\n");
+      fmt::print(stderr, "boomsph: stopped by signal {} at t = {:.6g} s (step {}); checkpoint written.\n"
+                         "  resume with: boomsph resume {}\n", sig, sim.time(), sim.steps(), dir);
+      return sig == SIGINT ? 130 : 143;
+    }
+    if (tty) {
+      const double w = wall();
+      if (w - last_print > 0.5) {
+        last_print = w;
+        const double pps = static_cast<double>(sim.fluid_count()) * static_cast<double>(sim.steps() - st.steps_before) /
+                           std::max(1e-9, w - st.wall_before);
+        const double rate = (sim.time()) / std::max(1e-9, w);
+        const double eta = rate > 0 ? (c.t_end - sim.time()) / rate : 0;
+        fmt::print("\r t = {:8.4f} / {:.4g} s  steps {:8d}  {:.3g} particle-steps/s  ETA {:6.0f} s   ", sim.time(),
+                   c.t_end, sim.steps(), pps, eta);
+        std::fflush(stdout);
+      }
+    }
+  }
+  if (st.csv_rows.empty() || sim.time() > st.pvd.back().first + eps) do_output();
+  if (tty) fmt::print("\n");
+  write_checkpoint(dir, sim, oil, st, wall());
+  const json j = summary_json(sim, oil, st, wall(), threads, "finished");
+  write_file_atomic(dir + "/summary.json", j.dump(2) + "\n");
+  finish_run_pictures(dir, sim, st.pvd);
+  return 0;
+}
+
+bool dir_holds_run(const std::string& dir) {
+  return fs::exists(dir + "/summary.json") || fs::exists(dir + "/checkpoint.bin") || fs::exists(dir + "/timeseries.csv") ||
+         fs::exists(dir + "/run.json");
+}
+
+int guarded(const std::function<int()>& f) {
+  try {
+    return f();
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "boomsph: error: {}\n", e.what());
+    return 2;
+  } catch (const InstabilityError& e) {
+    fmt::print(stderr, "boomsph: the run went unstable: {}\n  The last good snapshot and checkpoint are kept.\n", e.what());
+    return 3;
+  } catch (const IoError& e) {
+    fmt::print(stderr, "boomsph: file error: {}\n", e.what());
+    return 4;
+  } catch (const fs::filesystem_error& e) {
+    fmt::print(stderr, "boomsph: file error: {}\n", e.what());
+    return 4;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "boomsph: out of memory; raise resolution.dx\n");
+    return 4;
+  }
+}
+
+}  // namespace
+
+int run_case(const RunOptions& opt) {
+  return guarded([&] {
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    const Case c = load_case(opt.case_path, opt.overrides);
+    if (opt.out_dir.empty()) throw CaseError("no output folder given (--out DIR)");
+    if (fs::exists(opt.out_dir) && !fs::is_directory(opt.out_dir))
+      throw IoError(fmt::format("{}: exists and is not a folder", opt.out_dir));
+    if (dir_holds_run(opt.out_dir) && !opt.force)
+      throw IoError(fmt::format("{}: holds another run; use --force to overwrite it, or choose another --out",
+                                opt.out_dir));
+    if (opt.force && dir_holds_run(opt.out_dir)) {
+      for (const char* f : {"summary.json", "checkpoint.bin", "timeseries.csv", "run.json", "snapshots.pvd", "case.toml"})
+        fs::remove(opt.out_dir + "/" + f);
+      fs::remove_all(opt.out_dir + "/snapshots");
+      fs::remove_all(opt.out_dir + "/pictures");
+    }
+    Simulation sim(c);
+    fs::create_directories(opt.out_dir);
+    // keep the case with the run, so that resume and reports need nothing else
+    fs::copy_file(opt.case_path, opt.out_dir + "/case.toml", fs::copy_options::overwrite_existing);
+    json rj;
+    rj["case_file"] = fs::absolute(opt.case_path).string();
+    rj["overrides"] = opt.overrides;
+    rj["version"] = version();
+    rj["case_name"] = c.name;
+    write_file_atomic(opt.out_dir + "/run.json", rj.dump(2) + "\n");
+    const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+    OilTracker oil(sim);
+    RunState st;
+    return loop(opt.out_dir, sim, oil, st, threads, opt.progress, opt.stop_after_steps);
+  });
+}
+
+int resume_run(const std::string& dir, int threads_opt, bool progress, long stop_after_steps) {
+  return guarded([&] {
+    if (threads_opt > 0) omp_set_num_threads(threads_opt);
+    std::ifstream in(dir + "/run.json");
+    if (!in) throw IoError(fmt::format("{}/run.json: not found: {} holds no boomsph run", dir, dir));
+    json rj;
+    try {
+      in >> rj;
+    } catch (const json::exception& e) {
+      throw IoError(fmt::format("{}/run.json: unreadable: {}", dir, e.what()));
+    }
+    const auto overrides = rj.value("overrides", std::vector<std::string>{});
+    Case c = load_case(dir + "/case.toml", overrides);
+    c.name = rj.value("case_name", c.name);
+    c.file = rj.value("case_file", c.file);
+    Simulation sim(c);
+    OilTracker oil(sim);
+    RunState st;
+    read_checkpoint(dir, sim, oil, st);
+    const int threads = threads_opt > 0 ? threads_opt : omp_get_max_threads();
+    if (sim.time() >= c.t_end * (1 - 1e-9) || boom_done(sim)) {
+      fmt::print(stderr, "boomsph: {} is already finished (t = {:.6g} s)\n", dir, sim.time());
+      return 0;
+    }
+    return loop(dir, sim, oil, st, threads, progress, stop_after_steps);
+  });
+}
+
+}  // namespace boomsph

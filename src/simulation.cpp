@@ -1,0 +1,697 @@
+// One time step: kick-drift-kick integration around a single interaction loop.
+#include "boomsph/simulation.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "boomsph/error.hpp"
+#include "boomsph/physics.hpp"
+
+namespace boomsph {
+
+namespace {
+constexpr std::uint8_t kFluid = static_cast<std::uint8_t>(Kind::Fluid);
+constexpr std::uint8_t kBody = static_cast<std::uint8_t>(Kind::Body);
+}  // namespace
+
+std::size_t Simulation::fluid_count() const {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < P_.size(); ++i) n += P_.kind[i] == kFluid;
+  return n;
+}
+
+std::size_t Simulation::bytes() const {
+  return P_.bytes() + grid_.cell_start.capacity() * 4 + grid_.cell_of.capacity() * 4 + order_.capacity() * 4 +
+         (gxx_.capacity() + gxy_.capacity() + gyx_.capacity() + gyy_.capacity()) * 8;
+}
+
+void Simulation::update_pressure() {
+  const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (P_.kind[i] == kFluid)
+      P_.p[i] = terms::pressure_eos(c0_, P_.rho[i], rho0_[static_cast<std::size_t>(P_.phase[i])]);
+    else
+      P_.p[i] = 0.0;
+  }
+}
+
+void Simulation::neighbour_search() {
+  const double t0 = omp_get_wtime();
+  const long bad = grid_.build(P_, order_);
+  if (bad >= 0) {
+    const auto i = static_cast<std::size_t>(bad);
+    const std::string what = P_.kind[i] == kFluid
+                                 ? fmt::format("fluid particle {} (phase {})", P_.id[i], case_.phases[static_cast<std::size_t>(P_.phase[i])].name)
+                                 : fmt::format("solid particle {}", P_.id[i]);
+    throw InstabilityError(fmt::format(
+        "step {}, t = {:.6g} s: {} at ({:.6g}, {:.6g}) left the domain [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}]. "
+        "Likely cause: {}",
+        steps_, t_, what, P_.x[i], P_.y[i], grid_.xmin, grid_.xmax, grid_.ymin, grid_.ymax,
+        std::isfinite(P_.x[i]) && std::isfinite(P_.y[i])
+            ? "a splash or a leak through a wall; enlarge [domain] or add wall layers"
+            : "the run blew up (NaN); lower time.cfl or raise physics.sound_speed"));
+  }
+  times_.neighbour += omp_get_wtime() - t0;
+}
+
+// Both interaction loops are in gather form: every particle sums over its own neighbours, so
+// no two threads write the same memory and the result does not depend on the thread count.
+
+struct PassData {
+  const Case& cs;
+  const CellGrid& grid;
+  Particles& P;
+  const std::vector<double>& mu;
+  const std::vector<double>& nu;
+  double c0, h;
+};
+
+// Pass 1: continuity (12) with delta-SPH, kernel sum (19), velocity gradient for (8).
+template <KernelType KT>
+static long density_pass(const PassData& d, std::vector<double>& gxx, std::vector<double>& gxy,
+                         std::vector<double>& gyx, std::vector<double>& gyy) {
+  const Kernel Kc(KT, d.h);
+  const CellGrid& grid = d.grid;
+  Particles& P = d.P;
+  const std::size_t n = P.size();
+  const double sup2 = Kc.support() * Kc.support();
+  const double h = d.h, eta = 0.01 * h * h;
+  const bool sps = d.cs.smagorinsky_cs > 0;
+  const double delta = d.cs.delta_sph;
+  const double c0 = d.c0;
+  const double w0 = Kc.W(0.0);
+  const double* X = P.x.data();
+  const double* Y = P.y.data();
+  const double* VX = P.vx.data();
+  const double* VY = P.vy.data();
+  const double* RHO = P.rho.data();
+  const double* M = P.mass.data();
+  const std::uint8_t* KIND = P.kind.data();
+  const std::int16_t* PH = P.phase.data();
+  long pairs = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
+  for (std::size_t a = 0; a < n; ++a) {
+    if (KIND[a] != kFluid) {
+      P.drho[a] = 0;
+      continue;
+    }
+    const double xa = X[a], ya = Y[a], vxa = VX[a], vya = VY[a], rhoa = RHO[a];
+    const int pha = PH[a];
+    double drho = 0, ws = w0 * M[a] / rhoa;
+    double dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
+    for_each_candidate(grid, grid.cell_of[a], [&](std::uint32_t b) {
+      if (b == a) return;
+      const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
+      const double r2 = rx * rx + ry * ry;
+      if (r2 >= sup2) return;
+      ++pairs;
+      const double r = std::sqrt(r2);
+      const double dw = Kc.dWdr(r) / r;
+      const double gx = dw * rx, gy = dw * ry;
+      const double uabx = vxa - VX[b], uaby = vya - VY[b];
+      const double mb = M[b], rhob = RHO[b], Vb = mb / rhob;
+      if (KIND[b] == kFluid) {
+        const bool same = pha == PH[b];
+        drho += terms::continuity(same, rhoa, mb, rhob, uabx, uaby, gx, gy);
+        if (delta > 0 && same) drho += terms::density_diffusion(delta, h, c0, rhoa, rhob, Vb, rx, ry, r2, eta, gx, gy);
+      } else {
+        // walls count as "other phase" neighbours carrying the wall's velocity
+        drho += terms::continuity(false, rhoa, mb, rhob, uabx, uaby, gx, gy);
+      }
+      ws += Kc.W(r) * Vb;
+      if (sps) {
+        dudx -= Vb * uabx * gx;
+        dudy -= Vb * uabx * gy;
+        dvdx -= Vb * uaby * gx;
+        dvdy -= Vb * uaby * gy;
+      }
+    });
+    P.drho[a] = drho;
+    P.wsum[a] = ws;
+    if (sps) {
+      gxx[a] = dudx;
+      gxy[a] = dudy;
+      gyx[a] = dvdx;
+      gyy[a] = dvdy;
+    }
+  }
+  return pairs;
+}
+
+// Pass 2: momentum (13)-(15), wall force (20), porous drag (24), and the reaction (21) on
+// body particles (and on fixed walls when asked).
+template <KernelType KT>
+static void force_pass(const PassData& d, bool wall_reactions) {
+  const Kernel Kc(KT, d.h);
+  const Case& cs = d.cs;
+  const CellGrid& grid = d.grid;
+  Particles& P = d.P;
+  const std::vector<double>& mu = d.mu;
+  const std::size_t n = P.size();
+  const double sup2 = Kc.support() * Kc.support();
+  const double h = d.h, eta = 0.01 * h * h, c0 = d.c0;
+  const double cp = cs.interface_cp;
+  const bool laminar = cs.laminar_viscosity;
+  const bool sps = cs.smagorinsky_cs > 0;
+  const bool no_slip = cs.wall_no_slip;
+  const double alpha_av = cs.artificial_viscosity;
+  const double gxg = cs.gravity[0] + cs.body_force[0], gyg = cs.gravity[1] + cs.body_force[1];
+  const auto wp_mode = cs.wall_pressure;
+  const bool hydro_wall = wp_mode == Case::WallPressure::MirrorHydrostatic;
+  const bool extrapolated = wp_mode == Case::WallPressure::Extrapolated;
+  const double gvx = cs.gravity[0], gvy = cs.gravity[1];
+  const bool absorber = cs.absorber.enabled;
+  const double ab0 = cs.absorber.x0, ab1 = cs.absorber.x1;
+  const double* X = P.x.data();
+  const double* Y = P.y.data();
+  const double* VX = P.vx.data();
+  const double* VY = P.vy.data();
+  const double* RHO = P.rho.data();
+  const double* M = P.mass.data();
+  const double* PR = P.p.data();
+  const double* RXX = P.rxx.data();
+  const double* RXY = P.rxy.data();
+  const double* RYY = P.ryy.data();
+  const std::uint8_t* KIND = P.kind.data();
+  const std::int16_t* PH = P.phase.data();
+
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t a = 0; a < n; ++a) {
+    const std::uint32_t cell = grid.cell_of[a];
+    const double xa = X[a], ya = Y[a], vxa = VX[a], vya = VY[a];
+    if (KIND[a] == kFluid) {
+      const int pha = PH[a];
+      const double rhoa = RHO[a], pa = PR[a], mua = mu[static_cast<std::size_t>(pha)];
+      const double rxxa = RXX[a], rxya = RXY[a], ryya = RYY[a];
+      double ax = gxg, ay = gyg;
+      for_each_candidate(grid, cell, [&](std::uint32_t b) {
+        if (b == a) return;
+        const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
+        const double r2 = rx * rx + ry * ry;
+        if (r2 >= sup2) return;
+        const double r = std::sqrt(r2);
+        const double dw = Kc.dWdr(r) / r;
+        const double gx = dw * rx, gy = dw * ry;
+        const double uabx = vxa - VX[b], uaby = vya - VY[b];
+        if (KIND[b] == kFluid) {
+          const int phb = PH[b];
+          const bool same = pha == phb;
+          const double mb = M[b], rhob = RHO[b];
+          const auto fp = terms::pressure(terms::interface_coefficient(same, cp), mb, pa, rhoa, PR[b], rhob, gx, gy);
+          ax += fp.x;
+          ay += fp.y;
+          if (laminar) {
+            const auto fv = terms::laminar(mb, mua, mu[static_cast<std::size_t>(phb)], rhoa, rhob, rx, ry, r2, eta, gx,
+                                           gy, uabx, uaby);
+            ax += fv.x;
+            ay += fv.y;
+          }
+          if (sps) {
+            const auto fr = terms::reynolds_stress(mb, rhoa, rxxa, rxya, ryya, rhob, RXX[b], RXY[b], RYY[b], gx, gy);
+            ax += fr.x;
+            ay += fr.y;
+          }
+          if (alpha_av > 0) {
+            const auto fa = terms::artificial_viscosity(alpha_av, c0, h, mb, rhoa, rhob, rx, ry, r2, eta, uabx, uaby, gx, gy);
+            ax += fa.x;
+            ay += fa.y;
+          }
+        } else {
+          const double Vb = M[b] / RHO[b];
+          const double pw = extrapolated ? PR[b] : terms::wall_pressure(hydro_wall, pa, rhoa, gvx, gvy, rx, ry);
+          const auto fw = terms::wall_force(Vb, rhoa, pa, pw, mua, no_slip, rx, ry, r2, eta, gx, gy, uabx, uaby);
+          ax += fw.x;
+          ay += fw.y;
+          if (alpha_av > 0) {
+            const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhoa * Vb, rhoa, rhoa, rx, ry, r2, eta, uabx, uaby, gx, gy);
+            ax += fa.x;
+            ay += fa.y;
+          }
+        }
+      });
+      if (absorber && xa >= ab0 && xa <= ab1) {
+        const auto fd = terms::porous_drag(d.nu[static_cast<std::size_t>(pha)], cs.absorber.n_w, cs.absorber.Kp,
+                                           cs.absorber.Cf, vxa, vya);
+        ax += fd.x;
+        ay += fd.y;
+      }
+      P.ax[a] = ax;
+      P.ay[a] = ay;
+      P.fx[a] = 0;
+      P.fy[a] = 0;
+    } else if (KIND[a] == kBody || wall_reactions) {
+      // reaction (21) on this solid particle: minus m_f times the acceleration (20) it gives fluid f
+      const double Va = M[a] / RHO[a];
+      double fx = 0, fy = 0;
+      for_each_candidate(grid, cell, [&](std::uint32_t f) {
+        if (KIND[f] != kFluid) return;
+        const double rx = grid.dx_image(X[f] - xa), ry = Y[f] - ya;
+        const double r2 = rx * rx + ry * ry;
+        if (r2 >= sup2) return;
+        const double r = std::sqrt(r2);
+        const double dw = Kc.dWdr(r) / r;
+        const double gx = dw * rx, gy = dw * ry;
+        const double rhof = RHO[f];
+        const double muf = mu[static_cast<std::size_t>(PH[f])];
+        const double pw = extrapolated ? PR[a] : terms::wall_pressure(hydro_wall, PR[f], rhof, gvx, gvy, rx, ry);
+        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, muf, no_slip, rx, ry, r2, eta, gx, gy, VX[f] - vxa, VY[f] - vya);
+        double accx = acc.x, accy = acc.y;
+        if (alpha_av > 0) {
+          const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhof * Va, rhof, rhof, rx, ry, r2, eta,
+                                                      VX[f] - vxa, VY[f] - vya, gx, gy);
+          accx += fa.x;
+          accy += fa.y;
+        }
+        fx -= M[f] * accx;
+        fy -= M[f] * accy;
+      });
+      P.fx[a] = fx;
+      P.fy[a] = fy;
+      P.ax[a] = 0;
+      P.ay[a] = 0;
+    } else {
+      P.fx[a] = 0;
+      P.fy[a] = 0;
+      P.ax[a] = 0;
+      P.ay[a] = 0;
+    }
+  }
+}
+
+// Pressure of wall and body particles (Adami, Hu & Adams 2012): the Shepard average of the
+// surrounding fluid pressure plus the hydrostatic term, p_w = sum_f (p_f + rho_f (g - a_w).r_wf) W / sum_f W.
+template <KernelType KT>
+static void wall_pressure_pass(const PassData& d) {
+  const Kernel Kc(KT, d.h);
+  const CellGrid& grid = d.grid;
+  Particles& P = d.P;
+  const std::size_t n = P.size();
+  const double sup2 = Kc.support() * Kc.support();
+  const double gvx = d.cs.gravity[0], gvy = d.cs.gravity[1];
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t w = 0; w < n; ++w) {
+    if (P.kind[w] == kFluid) continue;
+    const double xw = P.x[w], yw = P.y[w];
+    double num = 0, den = 0;
+    for_each_candidate(grid, grid.cell_of[w], [&](std::uint32_t f) {
+      if (P.kind[f] != kFluid) return;
+      const double rx = grid.dx_image(xw - P.x[f]), ry = yw - P.y[f];
+      const double r2 = rx * rx + ry * ry;
+      if (r2 >= sup2) return;
+      const double wk = Kc.W(std::sqrt(r2));
+      num += (P.p[f] + P.rho[f] * (gvx * rx + gvy * ry)) * wk;
+      den += wk;
+    });
+    const double pw = den > 0 ? num / den : 0.0;
+    P.p[w] = pw > 0 ? pw : 0.0;
+  }
+}
+
+void Simulation::wall_pressures() {
+  if (case_.wall_pressure != Case::WallPressure::Extrapolated) return;
+  const double t0 = omp_get_wtime();
+  const PassData d{case_, grid_, P_, mu_, nu_, c0_, K_.h};
+  switch (case_.kernel) {
+    case KernelType::NewCubic: wall_pressure_pass<KernelType::NewCubic>(d); break;
+    case KernelType::CubicSpline: wall_pressure_pass<KernelType::CubicSpline>(d); break;
+    case KernelType::Wendland: wall_pressure_pass<KernelType::Wendland>(d); break;
+  }
+  times_.interaction += omp_get_wtime() - t0;
+}
+
+void Simulation::density_rates() {
+  const double t0 = omp_get_wtime();
+  const std::size_t n = P_.size();
+  if (case_.smagorinsky_cs > 0) {
+    gxx_.resize(n);
+    gxy_.resize(n);
+    gyx_.resize(n);
+    gyy_.resize(n);
+  }
+  const PassData d{case_, grid_, P_, mu_, nu_, c0_, K_.h};
+  switch (case_.kernel) {
+    case KernelType::NewCubic: pairs_ = density_pass<KernelType::NewCubic>(d, gxx_, gxy_, gyx_, gyy_); break;
+    case KernelType::CubicSpline: pairs_ = density_pass<KernelType::CubicSpline>(d, gxx_, gxy_, gyx_, gyy_); break;
+    case KernelType::Wendland: pairs_ = density_pass<KernelType::Wendland>(d, gxx_, gxy_, gyx_, gyy_); break;
+  }
+  times_.interaction += omp_get_wtime() - t0;
+}
+
+void Simulation::compute_rates() {
+  const double t0 = omp_get_wtime();
+  const PassData d{case_, grid_, P_, mu_, nu_, c0_, K_.h};
+  switch (case_.kernel) {
+    case KernelType::NewCubic: force_pass<KernelType::NewCubic>(d, wall_reactions_); break;
+    case KernelType::CubicSpline: force_pass<KernelType::CubicSpline>(d, wall_reactions_); break;
+    case KernelType::Wendland: force_pass<KernelType::Wendland>(d, wall_reactions_); break;
+  }
+  times_.interaction += omp_get_wtime() - t0;
+  const double t1 = omp_get_wtime();
+  sum_body_forces();
+  times_.bodies += omp_get_wtime() - t1;
+}
+
+void Simulation::sum_body_forces() {
+  for (auto& b : bodies_) b.fx = b.fy = b.torque = 0;
+  if (bodies_.empty()) return;
+  // serial, in particle order: deterministic
+  for (std::size_t i = 0; i < P_.size(); ++i) {
+    const int k = P_.body[i];
+    if (k < 0) continue;
+    Body& b = bodies_[static_cast<std::size_t>(k)];
+    b.fx += P_.fx[i];
+    b.fy += P_.fy[i];
+    b.torque += (P_.x[i] - b.xc) * P_.fy[i] - (P_.y[i] - b.yc) * P_.fx[i];
+  }
+}
+
+void Simulation::update_turbulence() {
+  if (!(case_.smagorinsky_cs > 0)) return;
+  const double l = case_.smagorinsky_cs * case_.dx;
+  const double ci = case_.yoshizawa_ci;
+  const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (P_.kind[i] != kFluid || i >= gxx_.size()) {
+      P_.rxx[i] = P_.rxy[i] = P_.ryy[i] = P_.nut[i] = 0;
+      continue;
+    }
+    const auto s = terms::smagorinsky(l, ci, gxx_[i], gxy_[i], gyx_[i], gyy_[i]);
+    P_.rxx[i] = s.rxx;
+    P_.rxy[i] = s.rxy;
+    P_.ryy[i] = s.ryy;
+    P_.nut[i] = s.nut;
+  }
+}
+
+// Shepard filter (18) over same-phase neighbours (and the particle itself).
+void Simulation::shepard_filter() {
+  const std::size_t n = P_.size();
+  std::vector<double> out(n);
+  const double sup2 = K_.support() * K_.support();
+  const Kernel K = K_;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t a = 0; a < n; ++a) {
+    out[a] = P_.rho[a];
+    if (P_.kind[a] != kFluid) continue;
+    const int pha = P_.phase[a];
+    double num = 0, den = 0;
+    const double xa = P_.x[a], ya = P_.y[a];
+    for_each_candidate(grid_, grid_.cell_of[a], [&](std::uint32_t b) {
+      if (P_.kind[b] != kFluid || P_.phase[b] != pha) return;
+      const double rx = grid_.dx_image(xa - P_.x[b]), ry = ya - P_.y[b];
+      const double r2 = rx * rx + ry * ry;
+      if (r2 >= sup2) return;
+      const double w = K.W(std::sqrt(r2));
+      num += P_.mass[b] * w;
+      den += P_.mass[b] / P_.rho[b] * w;
+    });
+    if (den > 0) out[a] = num / den;
+  }
+  for (std::size_t a = 0; a < n; ++a) P_.rho[a] = out[a];
+}
+
+// Free-surface rule (19): a particle whose kernel sum is below beta gets rho = rho0.
+void Simulation::free_surface_rule() {
+  const double beta = case_.free_surface_beta;
+  if (!(beta > 0)) return;
+  const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (P_.kind[i] == kFluid && P_.wsum[i] < beta) P_.rho[i] = rho0_[static_cast<std::size_t>(P_.phase[i])];
+}
+
+double Simulation::compute_dt() const {
+  double vmax = 0, amax = 0, numax = 0, kmax = 0;
+  const std::size_t n = P_.size();
+  const bool absorber = case_.absorber.enabled;
+#pragma omp parallel for schedule(static) reduction(max : vmax, amax, numax, kmax)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (P_.kind[i] != kFluid) continue;
+    const double v = std::hypot(P_.vx[i], P_.vy[i]);
+    vmax = std::max(vmax, v);
+    amax = std::max(amax, std::hypot(P_.ax[i], P_.ay[i]));
+    numax = std::max(numax, nu_[static_cast<std::size_t>(P_.phase[i])] + P_.nut[i]);
+    if (absorber && P_.x[i] >= case_.absorber.x0 && P_.x[i] <= case_.absorber.x1)
+      kmax = std::max(kmax, nu_[static_cast<std::size_t>(P_.phase[i])] * case_.absorber.n_w / case_.absorber.Kp +
+                                case_.absorber.Cf * case_.absorber.n_w * case_.absorber.n_w /
+                                    std::sqrt(case_.absorber.Kp) * v);
+  }
+  for (const auto& b : bodies_) vmax = std::max(vmax, std::hypot(b.vx, b.vy));
+  const double h = K_.h;
+  double dt = case_.cfl * h / (c0_ + vmax);
+  if (amax > 0) dt = std::min(dt, case_.cfl * std::sqrt(h / amax));
+  if (numax > 0 && case_.laminar_viscosity) dt = std::min(dt, 0.125 * h * h / numax);
+  if (kmax > 0) dt = std::min(dt, 0.5 / kmax);
+  dt = std::min(dt, case_.dt_max);
+  // do not step past an output time by much: the runner handles exact times itself
+  return dt;
+}
+
+static double ramp_position(double x0, double U, double ramp, double t) {
+  if (ramp <= 0) return x0 - U * t;
+  if (t < ramp) return x0 - U * t * t / (2.0 * ramp);
+  return x0 - U * (0.5 * ramp + (t - ramp));
+}
+static double ramp_speed(double U, double ramp, double t) {
+  if (ramp <= 0 || t >= ramp) return U;
+  return U * t / ramp;
+}
+
+void Simulation::kick_bodies(double hdt) {
+  const double g = case_.gravity[1];
+  for (auto& b : bodies_) {
+    if (b.type != Body::Type::Boom) continue;
+    if (case_.boom.free_heave) b.vy += hdt * (b.fy / b.mass + g);
+    if (case_.boom.free_rotation) b.omega += hdt * (b.torque / b.inertia);
+  }
+}
+
+void Simulation::move_bodies(double dt) {
+  const double t1 = t_ + dt;
+  for (auto& b : bodies_) {
+    if (b.type == Body::Type::Flap) {
+      const WaveMakerDef& w = case_.wavemaker;
+      const double A = w.amplitude_deg * std::numbers::pi / 180.0, om = 2.0 * std::numbers::pi / w.period;
+      b.theta = -A * std::sin(om * t1);  // positive amplitude swings the top toward +x
+      b.omega = -A * om * std::cos(om * t1);
+    } else {
+      const BoomDef& bd = case_.boom;
+      b.xc = ramp_position(bd.x0, bd.speed, bd.ramp, t1);
+      b.vx = -ramp_speed(bd.speed, bd.ramp, t1);
+      if (bd.free_heave) b.yc += dt * b.vy;
+      if (bd.free_rotation) b.theta += dt * b.omega;
+    }
+  }
+  place_body_particles();
+}
+
+void Simulation::place_body_particles() {
+  if (bodies_.empty()) return;
+  const std::size_t n = P_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const int k = P_.body[i];
+    if (k < 0) continue;
+    const Body& b = bodies_[static_cast<std::size_t>(k)];
+    const double c = std::cos(b.theta), s = std::sin(b.theta);
+    const double rx = c * P_.lx[i] - s * P_.ly[i], ry = s * P_.lx[i] + c * P_.ly[i];
+    P_.x[i] = b.xc + rx;
+    P_.y[i] = b.yc + ry;
+    P_.vx[i] = b.vx - b.omega * ry;
+    P_.vy[i] = b.vy + b.omega * rx;
+  }
+}
+
+void Simulation::inlet_hold() {
+  const InletDef& in = case_.inlet;
+  if (!in.enabled || t_ > in.duration) return;
+  const double x0 = in.x_center - 0.5 * in.width, x1 = in.x_center + 0.5 * in.width;
+  const double y0 = still_level_ - 0.5 * case_.dx;
+  for (std::size_t i = 0; i < P_.size(); ++i)
+    if (P_.kind[i] == kFluid && P_.phase[i] == in.phase && P_.y[i] > y0 && P_.x[i] >= x0 && P_.x[i] <= x1) {
+      P_.vx[i] = 0;
+      P_.vy[i] = -in.speed;
+    }
+}
+
+// Oil inlet (SPEC 2): rows of particles created at y_in across the inlet width, moving down at
+// the inlet speed, one row each time the newest row has moved one dx; never on top of another.
+void Simulation::inlet_emit() {
+  const InletDef& in = case_.inlet;
+  if (!in.enabled) return;
+  const double dx = case_.dx;
+  const double y_in = in.y >= 0 ? in.y : still_level_ + 0.5 * dx;
+  const double x0 = in.x_center - 0.5 * in.width;
+  const bool started = inlet_row_y_ > -1e299;
+  if (started) inlet_row_y_ -= in.speed * dt_;
+  if (t_ > in.duration) return;
+  const long nx = std::max(1L, std::lround(in.width / dx));
+  const double sx = in.width / static_cast<double>(nx);
+  const std::size_t phase = static_cast<std::size_t>(in.phase);
+  const double rho = rho0_[phase];
+  const double clash2 = (0.8 * dx) * (0.8 * dx);
+  auto emit_row = [&](double y_new) {
+    for (long i = 0; i < nx; ++i) {
+      const double x = x0 + (static_cast<double>(i) + 0.5) * sx;
+      bool clash = false;
+      const long c = grid_.cell_index(x, y_new);
+      if (c >= 0 && grid_.cell_of.size() == P_.size())
+        for_each_candidate(grid_, static_cast<std::uint32_t>(c), [&](std::uint32_t b) {
+          const double rx = x - P_.x[b], ry = y_new - P_.y[b];
+          if (rx * rx + ry * ry < clash2) clash = true;
+        });
+      if (clash) continue;
+      const std::size_t k = P_.add(x, y_new, 0, -in.speed, rho, rho * dx * dx, in.phase, Kind::Fluid);
+      P_.id[k] = static_cast<std::int32_t>(next_id_++);
+      P_.rhoh[k] = rho;
+      inlet_released_ += rho * dx * dx;
+    }
+    inlet_row_y_ = y_new;
+  };
+  if (!started) emit_row(y_in);
+  // the cell list is stale for rows added in this loop; rows are dx apart, so no clash among them
+  while (inlet_row_y_ <= y_in - dx + 1e-12) emit_row(inlet_row_y_ + dx);
+}
+
+void Simulation::check_state() {
+  const std::size_t n = P_.size();
+  long bad = -1;
+  int why = 0;
+#pragma omp parallel for schedule(static) reduction(max : bad)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (P_.kind[i] != kFluid) continue;
+    const double r0 = rho0_[static_cast<std::size_t>(P_.phase[i])];
+    const bool finite = std::isfinite(P_.x[i]) && std::isfinite(P_.y[i]) && std::isfinite(P_.vx[i]) &&
+                        std::isfinite(P_.vy[i]) && std::isfinite(P_.rho[i]);
+    if (!finite || P_.rho[i] < 0.7 * r0 || P_.rho[i] > 1.3 * r0) bad = std::max(bad, static_cast<long>(i));
+  }
+  if (bad < 0) return;
+  const auto i = static_cast<std::size_t>(bad);
+  const bool finite = std::isfinite(P_.x[i]) && std::isfinite(P_.y[i]) && std::isfinite(P_.vx[i]) &&
+                      std::isfinite(P_.vy[i]) && std::isfinite(P_.rho[i]);
+  why = finite ? 1 : 2;
+  const double r0 = rho0_[static_cast<std::size_t>(P_.phase[i])];
+  throw InstabilityError(fmt::format(
+      "step {}, t = {:.6g} s: fluid particle {} (phase {}) at ({:.6g}, {:.6g}) with velocity ({:.4g}, {:.4g}) "
+      "has {}. Likely cause: {}",
+      steps_, t_, P_.id[i], case_.phases[static_cast<std::size_t>(P_.phase[i])].name, P_.x[i], P_.y[i], P_.vx[i],
+      P_.vy[i],
+      why == 2 ? std::string("a NaN or Inf field") : fmt::format("density {:.6g} outside the band [{:.6g}, {:.6g}] kg/m^3", P_.rho[i], 0.7 * r0, 1.3 * r0),
+      "the time step is too large for the forces (lower time.cfl or raise physics.sound_speed) or particles "
+      "are pressed through a wall (add wall layers)"));
+}
+
+// One step of the position-Verlet scheme (Zhang, Hu & Adams 2017, as in SPHinXsys):
+//   v+ = v + dt/2 a;  x' = x + dt/2 v+;  rho += dt drho(x', v+);  x += dt/2 v+ (to x'');
+//   a'' = a(x'', rho, v+);  v = v+ + dt/2 a''.
+// Density and velocity are staggered, so the acoustic oscillation is integrated
+// symplectically (stable up to the CFL limit without artificial dissipation).
+void Simulation::step(double dt_cap) {
+  if (!rates_valid_) {
+    neighbour_search();
+    density_rates();
+    free_surface_rule();
+    update_pressure();
+    update_turbulence();
+    wall_pressures();
+    compute_rates();
+    rates_valid_ = true;
+  }
+  dt_ = compute_dt();
+  if (dt_cap > 0 && dt_cap < dt_) dt_ = dt_cap;
+  if (dt_ < case_.dt_min && !(dt_cap > 0 && dt_cap < case_.dt_min))
+    throw InstabilityError(fmt::format(
+        "step {}, t = {:.6g} s: the time step {:.3g} s fell below the floor time.dt_min = {:.3g} s. Likely cause: "
+        "a particle accelerating without bound (penetration or a blow-up); lower time.cfl or check the geometry",
+        steps_, t_, dt_, case_.dt_min));
+  const double dt = dt_, hdt = 0.5 * dt_;
+  double ti = omp_get_wtime();
+  {
+    const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (P_.kind[i] != kFluid) continue;
+      P_.vx[i] += hdt * P_.ax[i];
+      P_.vy[i] += hdt * P_.ay[i];
+      P_.x[i] += hdt * P_.vx[i];
+      P_.y[i] += hdt * P_.vy[i];
+    }
+  }
+  times_.integration += omp_get_wtime() - ti;
+  double tb = omp_get_wtime();
+  kick_bodies(hdt);
+  move_bodies(hdt);
+  times_.bodies += omp_get_wtime() - tb;
+  t_ += hdt;
+  inlet_emit();
+  inlet_hold();
+  neighbour_search();
+  density_rates();
+  ti = omp_get_wtime();
+  {
+    const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      if (P_.kind[i] == kFluid) P_.rho[i] += dt * P_.drho[i];
+  }
+  ++steps_;
+  if (case_.shepard_interval > 0 && steps_ % case_.shepard_interval == 0) shepard_filter();
+  free_surface_rule();
+  update_pressure();
+  update_turbulence();
+  {
+    const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (P_.kind[i] != kFluid) continue;
+      P_.x[i] += hdt * P_.vx[i];
+      P_.y[i] += hdt * P_.vy[i];
+    }
+  }
+  times_.integration += omp_get_wtime() - ti;
+  tb = omp_get_wtime();
+  move_bodies(hdt);
+  times_.bodies += omp_get_wtime() - tb;
+  t_ += hdt;
+  wall_pressures();
+  // the cell list of the half step stays valid: cells are 10% larger than the support and no
+  // particle moves that far in half a step (checked in compute_dt through the CFL limit)
+  compute_rates();
+  ti = omp_get_wtime();
+  {
+    const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (P_.kind[i] != kFluid) continue;
+      P_.vx[i] += hdt * P_.ax[i];
+      P_.vy[i] += hdt * P_.ay[i];
+    }
+  }
+  inlet_hold();
+  times_.integration += omp_get_wtime() - ti;
+  kick_bodies(hdt);
+  place_body_particles();
+  check_state();
+}
+
+void Simulation::restore(double t, long steps, double dt, long next_id, double inlet_released, double inlet_row_y,
+                         const std::vector<Body>& bodies, const std::vector<double>& phase_mass0) {
+  t_ = t;
+  steps_ = steps;
+  dt_ = dt;
+  next_id_ = next_id;
+  inlet_released_ = inlet_released;
+  inlet_row_y_ = inlet_row_y;
+  bodies_ = bodies;
+  phase_mass0_ = phase_mass0;
+  // The saved rates belong to this state; the particles are already sorted by cell.
+  neighbour_search();
+  rates_valid_ = true;
+}
+
+}  // namespace boomsph
