@@ -56,6 +56,18 @@ add_dependencies(boomsph_tests boomsph)
 include(GoogleTest)
 gtest_discover_tests(boomsph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
+# Validation against theory and experiment: whole runs of cases/validation at CI resolution.
+# Labelled "slow": the sanitizer preset leaves them out.
+file(GLOB BOOMSPH_VALIDATION CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/validation_*.cpp)
+if(BOOMSPH_VALIDATION)
+  add_executable(boomsph_validation ${BOOMSPH_VALIDATION})
+  target_compile_options(boomsph_validation PRIVATE ${BOOMSPH_WARN})
+  target_link_libraries(boomsph_validation PRIVATE boomsph_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(boomsph_validation PRIVATE BOOMSPH_EXE="$<TARGET_FILE:boomsph>")
+  add_dependencies(boomsph_validation boomsph)
+  gtest_discover_tests(boomsph_validation DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS slow)
+endif()
+
 if(BOOMSPH_BENCH AND NOT BOOMSPH_SANITIZE)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)

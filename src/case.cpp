@@ -17,8 +17,17 @@ namespace boomsph {
 
 namespace {
 
+// Limits that keep a case inside what the solver can represent (and what a user can mean).
+constexpr double kMaxCoord = 1.0e6;       // |x|, |y| of any geometry, in m
+constexpr double kMaxSpeed = 1.0e3;       // |component| of an imposed velocity, m/s
+constexpr double kMaxAccel = 1.0e3;       // |component| of gravity or a body force, m/s^2
+constexpr std::size_t kMaxEntries = 1000; // [[fluid]], [[slick]], [[walls]], [[gauges]], [[boom.shape]]
+constexpr std::size_t kMaxPoints = 100000;  // points of one polygon or polyline
+constexpr double kMaxOutputs = 1.0e6;     // snapshots or checkpoints in one run
+
 std::string where_of(const std::string& file, const toml::node* n) {
-  if (n && n->source().begin.line > 0) return fmt::format("{}:{}", file, n->source().begin.line);
+  if (!n) return file;  // the whole file (a missing top-level section)
+  if (n->source().begin.line > 0) return fmt::format("{}:{}", file, n->source().begin.line);
   return fmt::format("{} (set on the command line)", file);
 }
 
@@ -82,9 +91,11 @@ public:
     if (!n) return def;
     long v;
     if (auto i = n->as_integer()) v = static_cast<long>(i->get());
-    else if (auto f = n->as_floating_point(); f && std::floor(f->get()) == f->get() && std::isfinite(f->get()))
+    else if (auto f = n->as_floating_point(); f && std::isfinite(f->get()) && std::floor(f->get()) == f->get()) {
+      if (f->get() < static_cast<double>(lo) || f->get() > static_cast<double>(hi))
+        fail(key, fmt::format("must be in [{}, {}] (got {})", lo, hi, f->get()));
       v = static_cast<long>(f->get());
-    else fail(key, fmt::format("expected an integer, got {}", type_name(*n)));
+    } else fail(key, fmt::format("expected an integer, got {}", type_name(*n)));
     if (v < lo || v > hi) fail(key, fmt::format("must be in [{}, {}] (got {})", lo, hi, v));
     return v;
   }
@@ -120,25 +131,31 @@ public:
     }
     return out;
   }
-  Vec2 vec2(const std::string& key, Vec2 def) {
+  /// [x, y] with both components in [-bound, bound] (by default: a position).
+  Vec2 vec2(const std::string& key, Vec2 def, double bound = kMaxCoord) {
     if (!has(key)) {
       node(key);
       return def;
     }
     auto v = numbers(key);
     if (v.size() != 2) fail(key, fmt::format("expected [x, y] (2 numbers), got {} numbers", v.size()));
+    if (std::abs(v[0]) > bound || std::abs(v[1]) > bound)
+      fail(key, fmt::format("components must lie in [-{:g}, {:g}] (got [{}, {}])", bound, bound, v[0], v[1]));
     return {v[0], v[1]};
   }
   Vec2 vec2_req(const std::string& key) {
     if (!has(key)) fail_section(fmt::format("missing required key '{}'", key_path(key)));
     return vec2(key, {0, 0});
   }
+  /// A scalar position (m).
+  double coord(const std::string& key, double def) { return in_range(key, def, -kMaxCoord, kMaxCoord); }
   Polygon points(const std::string& key, std::size_t min_points) {
     const toml::node* n = node(key);
     Polygon out;
     if (!n) fail_section(fmt::format("missing required key '{}'", key_path(key)));
     const toml::array* a = n->as_array();
     if (!a) fail(key, "expected an array of [x, y] points");
+    if (a->size() > kMaxPoints) fail(key, fmt::format("at most {} points (got {})", kMaxPoints, a->size()));
     for (const auto& e : *a) {
       const toml::array* p = e.as_array();
       if (!p || p->size() != 2) fail(key, "each point must be [x, y]");
@@ -149,6 +166,8 @@ public:
         else if (auto i = c.as_integer()) q[k] = static_cast<double>(i->get());
         else fail(key, "each point must be [x, y] numbers");
         if (!std::isfinite(q[k])) fail(key, "point holds a non-finite number");
+        if (std::abs(q[k]) > kMaxCoord)
+          fail(key, fmt::format("coordinates must lie in [-{:g}, {:g}] m (got {})", kMaxCoord, kMaxCoord, q[k]));
       }
       out.push_back(q);
     }
@@ -163,12 +182,14 @@ public:
     if (!t) fail(key, fmt::format("expected a table ([{}]), got {}", key_path(key), type_name(*n)));
     return Section(t, file_, key_path(key), n);
   }
-  std::vector<Section> tables(const std::string& key) {
+  std::vector<Section> tables(const std::string& key, std::size_t max_entries = kMaxEntries) {
     const toml::node* n = node(key);
     std::vector<Section> out;
     if (!n) return out;
     const toml::array* a = n->as_array();
     if (!a) fail(key, fmt::format("expected an array of tables ([[{}]]), got {}", key_path(key), type_name(*n)));
+    if (a->size() > max_entries)
+      fail(key, fmt::format("at most {} entries [[{}]] (got {})", max_entries, key_path(key), a->size()));
     std::size_t k = 0;
     for (const auto& e : *a) {
       const toml::table* t = e.as_table();
@@ -184,8 +205,12 @@ public:
     if (!t_) return;
     for (const auto& [k, v] : *t_) {
       const std::string key(k.str());
-      if (!used_.count(key))
-        throw CaseError(fmt::format("{}: unknown key '{}'", where_of(file_, &v), key_path(key)));
+      if (used_.count(key)) continue;
+      if (v.is_table())
+        throw CaseError(fmt::format("{}: unknown section [{}]", where_of(file_, &v), key_path(key)));
+      if (v.is_array_of_tables())
+        throw CaseError(fmt::format("{}: unknown section [[{}]]", where_of(file_, &v), key_path(key)));
+      throw CaseError(fmt::format("{}: unknown key '{}'", where_of(file_, &v), key_path(key)));
     }
   }
 
@@ -274,7 +299,7 @@ FluidRegion read_region(Section& s, const Case& c, bool need_phase) {
     r.is_box = false;
     r.polygon = s.points("polygon", 3);
   }
-  r.velocity = s.vec2("velocity", {0, 0});
+  r.velocity = s.vec2("velocity", {0, 0}, kMaxSpeed);
   return r;
 }
 
@@ -309,7 +334,7 @@ Case build(const toml::table& root, const std::string& file) {
     s.finish();
   }
   {
-    auto ph = top.tables("phases");
+    auto ph = top.tables("phases", 32);
     if (ph.empty()) top.fail_section("missing [[phases]]: define at least one fluid phase (name, rho0, nu)");
     for (auto& s : ph) {
       PhaseDef p;
@@ -323,12 +348,11 @@ Case build(const toml::table& root, const std::string& file) {
       s.finish();
       c.phases.push_back(p);
     }
-    if (c.phases.size() > 32) top.fail("phases", "at most 32 phases");
   }
   {
     Section s = top.sub("physics");
-    c.gravity = s.vec2("gravity", c.gravity);
-    c.sound_speed = s.nonneg("sound_speed", 0.0);
+    c.gravity = s.vec2("gravity", c.gravity, kMaxAccel);
+    c.sound_speed = s.in_range("sound_speed", 0.0, 0.0, 1.0e5);
     c.shepard_interval = static_cast<int>(s.integer("shepard_interval", 30, 0, 1000000));
     c.free_surface_beta = s.in_range("free_surface_beta", 0.9, 0.0, 1.0);
     c.interface_cp = s.in_range("interface_cp", 0.2, 0.0, 10.0);
@@ -346,7 +370,8 @@ Case build(const toml::table& root, const std::string& file) {
       else s.fail("wall_pressure", "must be \"extrapolated\", \"mirror\" or \"mirror_hydrostatic\"");
     }
     c.hydrostatic_init = s.boolean("hydrostatic_init", true);
-    c.body_force = s.vec2("body_force", {0, 0});
+    c.kernel_correction = s.boolean("kernel_correction", true);
+    c.body_force = s.vec2("body_force", {0, 0}, kMaxAccel);
     s.finish();
   }
   {
@@ -360,6 +385,10 @@ Case build(const toml::table& root, const std::string& file) {
     c.dt_min = s.positive("dt_min", 1e-9);
     c.dt_max = s.positive("dt_max", 1e-2);
     c.max_steps = s.integer("max_steps", 0, 0, 1000000000000L);
+    if (c.dt_min > c.dt_max) s.fail("dt_min", fmt::format("must be <= time.dt_max (got {} > {})", c.dt_min, c.dt_max));
+    if (c.t_end / c.output_interval > kMaxOutputs)
+      s.fail("output_interval", fmt::format("{} s over end = {} s asks for {:.3g} outputs (at most {:g}); raise it",
+                                            c.output_interval, c.t_end, c.t_end / c.output_interval, kMaxOutputs));
     s.finish();
   }
   {
@@ -381,12 +410,17 @@ Case build(const toml::table& root, const std::string& file) {
     c.checkpoint_interval = s.num("checkpoint_interval", -1);
     if (s.has("checkpoint_interval") && !(c.checkpoint_interval > 0))
       s.fail("checkpoint_interval", "must be > 0");
+    if (s.has("checkpoint_interval") && c.t_end / c.checkpoint_interval > kMaxOutputs)
+      s.fail("checkpoint_interval", fmt::format("asks for {:.3g} checkpoints (at most {:g}); raise it",
+                                                c.t_end / c.checkpoint_interval, kMaxOutputs));
     c.picture_times = s.numbers("pictures");
     c.picture_every = static_cast<int>(s.integer("picture_every", 0, 0, 1000000));
     c.animation = s.boolean("animation", false);
     c.zoom = s.numbers("zoom");
     if (!c.zoom.empty() && (c.zoom.size() != 4 || !(c.zoom[1] > c.zoom[0]) || !(c.zoom[3] > c.zoom[2])))
       s.fail("zoom", "expected [xmin, xmax, ymin, ymax] with max > min");
+    for (double z : c.zoom)
+      if (std::abs(z) > kMaxCoord) s.fail("zoom", fmt::format("coordinates must lie in [-{:g}, {:g}] m", kMaxCoord, kMaxCoord));
     s.finish();
   }
   {
@@ -438,9 +472,9 @@ Case build(const toml::table& root, const std::string& file) {
       c.wavemaker.enabled = true;
       c.wavemaker.amplitude_deg = s.in_range("amplitude", 0.0, -45.0, 45.0);
       c.wavemaker.period = s.in_range("period", 2.0, 0.05, 1000.0);
-      c.wavemaker.hinge_x = s.num("hinge_x", 0.0);
-      c.wavemaker.hinge_y = s.num("hinge_y", 0.0);
-      c.wavemaker.height = s.positive("height", c.flume.wall_height);
+      c.wavemaker.hinge_x = s.coord("hinge_x", 0.0);
+      c.wavemaker.hinge_y = s.coord("hinge_y", 0.0);
+      c.wavemaker.height = s.in_range("height", c.flume.wall_height, 1e-3, 1e3);
       c.wavemaker.layers = static_cast<int>(s.integer("layers", c.flume.layers, 1, 10));
     }
     s.finish();
@@ -450,8 +484,8 @@ Case build(const toml::table& root, const std::string& file) {
     if (s.present()) {
       if (!c.flume.enabled) s.fail_section("[absorber] needs a [flume]");
       c.absorber.enabled = true;
-      c.absorber.x0 = s.num("x0", c.flume.length - 2.0);
-      c.absorber.x1 = s.num("x1", c.flume.length);
+      c.absorber.x0 = s.coord("x0", c.flume.length - 2.0);
+      c.absorber.x1 = s.coord("x1", c.flume.length);
       if (!(c.absorber.x1 > c.absorber.x0)) s.fail("x1", "must be > x0");
       c.absorber.d = s.in_range("d", 0.05, 1e-6, 10.0);
       c.absorber.n_w = s.in_range("n_w", 0.5, 0.01, 0.99);
@@ -471,11 +505,12 @@ Case build(const toml::table& root, const std::string& file) {
       const std::string ph = s.str_req("phase");
       c.inlet.phase = c.phase_index(ph);
       if (c.inlet.phase < 0) s.fail("phase", fmt::format("phase '{}' is not defined in [[phases]]", ph));
-      c.inlet.x_center = s.num("x", 8.0);
+      c.inlet.x_center = s.coord("x", 8.0);
       c.inlet.width = s.positive("width", 1.0);
       c.inlet.speed = s.positive("speed", 0.2);
+      if (c.inlet.speed > kMaxSpeed) s.fail("speed", fmt::format("must be <= {:g} m/s (got {})", kMaxSpeed, c.inlet.speed));
       c.inlet.duration = s.positive("duration", 2.0);
-      c.inlet.y = s.num("y", -1);
+      c.inlet.y = s.coord("y", -1);
       if (c.inlet.x_center - c.inlet.width / 2 < 0 || c.inlet.x_center + c.inlet.width / 2 > c.flume.length)
         s.fail("x", "the inlet must lie inside the flume");
     }
@@ -492,7 +527,7 @@ Case build(const toml::table& root, const std::string& file) {
       if (!c.flume.enabled) s.fail_section("[boom] needs a [flume]");
       BoomDef& b = c.boom;
       b.enabled = true;
-      b.x0 = s.num("x0", 13.0);
+      b.x0 = s.coord("x0", 13.0);
       b.float_width = s.in_range("float_width", 0.30, 1e-3, 100.0);
       b.float_height = s.in_range("float_height", 0.40, 1e-3, 100.0);
       b.skirt_length = s.in_range("skirt_length", 0.75, 0.0, 100.0);
@@ -501,12 +536,12 @@ Case build(const toml::table& root, const std::string& file) {
       b.ramp = s.nonneg("ramp", 0.5);
       b.mass = s.num("mass", -1);
       if (s.has("mass") && !(b.mass > 0)) s.fail("mass", "must be > 0 (kg per metre)");
-      b.waterline = s.num("waterline", c.flume.depth);
-      b.x_end = s.num("x_end", 3.0);
+      b.waterline = s.coord("waterline", c.flume.depth);
+      b.x_end = s.coord("x_end", 3.0);
       b.free_heave = s.boolean("free_heave", true);
       b.free_rotation = s.boolean("free_rotation", false);
       b.layers = static_cast<int>(s.integer("layers", 2, 1, 10));
-      for (auto& sh : s.tables("shape")) {
+      for (auto& sh : s.tables("shape", 100)) {
         b.shapes.push_back(sh.points("polygon", 3));
         sh.finish();
       }
@@ -535,7 +570,8 @@ Case build(const toml::table& root, const std::string& file) {
       g.point = s.vec2_req("point");
     } else if (type == "elevation") {
       g.type = GaugeDef::Type::Elevation;
-      g.x = s.num_req("x");
+      if (!s.has("x")) s.fail_section(fmt::format("missing required key '{}'", s.key_path("x")));
+      g.x = s.coord("x", 0.0);
     } else if (type == "front") {
       g.type = GaugeDef::Type::Front;
       const std::string ph = s.str_req("phase");

@@ -1,11 +1,13 @@
 // Building the initial particles of a case: fluid regions, walls, the flume, the flap,
 // the boom, hydrostatic initial density, sound speed and domain.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <string>
 #include <unordered_map>
 
 #include "boomsph/error.hpp"
@@ -42,12 +44,106 @@ void fill_region(const FluidRegion& r, double dx, std::vector<Vec2>& out) {
   if (nxd * nyd > 2.0e8)
     throw CaseError(fmt::format("{}: the region holds {:.3g} particles at dx = {}: more than this machine can "
                                 "hold (limit 2e8); raise resolution.dx", r.where, nxd * nyd, dx));
+  if (!(nxd >= 1 && nyd >= 1)) return;
   const long nx = static_cast<long>(nxd), ny = static_cast<long>(nyd);
   for (long j = 0; j < ny; ++j)
     for (long i = 0; i < nx; ++i) {
       const Vec2 q{lo[0] + (static_cast<double>(i) + 0.5) * dx, lo[1] + (static_cast<double>(j) + 0.5) * dx};
       if (r.is_box || point_in_polygon(r.polygon, q)) out.push_back(q);
     }
+}
+
+/// An upper bound on the particles a case creates, from its geometry alone (nothing allocated),
+/// and on the work of placing them (point-in-polygon tests, one per polygon edge).
+struct Estimate {
+  double total = 0;
+  double largest = 0;        // the biggest contributor ...
+  std::string largest_part;  // ... and what it is, for the message
+  double work = 0;
+  double largest_work = 0;
+  std::string work_part;
+  void add(double n, const std::string& part) {
+    total += n;
+    if (n > largest) largest = n, largest_part = part;
+  }
+  void add_work(double w, const std::string& part) {
+    work += w;
+    if (w > largest_work) largest_work = w, work_part = part;
+  }
+};
+
+Estimate estimate_particles(const Case& c) {
+  const double dx = c.dx;
+  Estimate e;
+  auto bbox_cells = [&](const Polygon& poly) {
+    Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+    for (const auto& q : poly) {
+      lo = {std::min(lo[0], q[0]), std::min(lo[1], q[1])};
+      hi = {std::max(hi[0], q[0]), std::max(hi[1], q[1])};
+    }
+    return poly.empty() ? 0.0 : (std::floor((hi[0] - lo[0]) / dx) + 1) * (std::floor((hi[1] - lo[1]) / dx) + 1);
+  };
+  auto region_cells = [&](const FluidRegion& r) {
+    if (!r.is_box) return bbox_cells(r.polygon);
+    return (std::floor((r.max[0] - r.min[0]) / dx) + 1) * (std::floor((r.max[1] - r.min[1]) / dx) + 1);
+  };
+  auto line_cells = [&](const Polygon& pts) {
+    double n = 0;
+    for (std::size_t s = 0; s + 1 < pts.size(); ++s)
+      n += std::hypot(pts[s + 1][0] - pts[s][0], pts[s + 1][1] - pts[s][1]) / dx + 1;
+    return n;
+  };
+  double fluid = 0;  // fluid particles placed so far: each region tests them all (it replaces them)
+  if (c.flume.enabled) {
+    const FlumeDef& f = c.flume;
+    fluid = (f.length / dx + 1) * (f.depth / dx + 1);
+    e.add(fluid + f.layers * (f.length / dx + 3.0 * f.layers + 2.0 * (f.wall_height / dx + 1)), "[flume]");
+  }
+  auto region = [&](const FluidRegion& r, const char* section) {
+    const double n = region_cells(r);
+    const std::string part = fmt::format("{} {}", section, r.where);
+    e.add(n, part);
+    e.add_work((fluid + n) * (r.is_box ? 1.0 : static_cast<double>(r.polygon.size())), part);
+    fluid += n;
+  };
+  for (const auto& r : c.fluids) region(r, "[[fluid]]");
+  for (const auto& r : c.slicks) region(r, "[[slick]]");
+  for (const auto& w : c.walls) {
+    double n = 0;
+    switch (w.type) {
+      case WallDef::Type::Box:
+        n = w.layers * (2.0 * ((w.max[0] - w.min[0]) / dx + 2.0 * w.layers + 1) + 2.0 * ((w.max[1] - w.min[1]) / dx + 1));
+        break;
+      case WallDef::Type::Polyline: n = w.layers * line_cells(w.points); break;
+      case WallDef::Type::Polygon:
+        n = bbox_cells(w.points);
+        e.add_work(n * static_cast<double>(w.points.size()), fmt::format("[[walls]] {}", w.where));
+        break;
+    }
+    e.add(n, fmt::format("[[walls]] {}", w.where));
+  }
+  if (c.wavemaker.enabled) e.add(c.wavemaker.layers * (c.wavemaker.height / dx + 1), "[wavemaker]");
+  if (c.boom.enabled) {
+    const BoomDef& b = c.boom;
+    double n = 0;
+    if (b.shapes.empty())
+      n = (b.float_width / dx + 1) * (b.float_height / dx + 1) + b.layers * (b.skirt_length / dx + 1);
+    else
+      for (const auto& poly : b.shapes) {
+        n += bbox_cells(poly);
+        e.add_work(bbox_cells(poly) * static_cast<double>(poly.size()), "[[boom.shape]]");
+      }
+    e.add(n, "[boom]");
+  }
+  return e;
+}
+
+/// The memory a run may plan for: 16 GB, or 80% of this machine's memory if that is less.
+double memory_limit_bytes() {
+  double limit = 16.0e9;
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  if (pages > 0 && page > 0) limit = std::min(limit, 0.8 * static_cast<double>(pages) * static_cast<double>(page));
+  return limit;
 }
 
 }  // namespace
@@ -115,9 +211,10 @@ Simulation::Simulation(const Case& c) : case_(c) {
     dmax = case_.domain_max;
     for (std::size_t i = 0; i < P_.size(); ++i)
       if (!(P_.x[i] >= dmin[0] && P_.x[i] <= dmax[0] && P_.y[i] >= dmin[1] && P_.y[i] <= dmax[1]))
-        throw CaseError(fmt::format("{}: key 'domain': a particle at ({:.4g}, {:.4g}) lies outside the domain "
-                                    "[{}, {}] x [{}, {}]", case_.file, P_.x[i], P_.y[i], dmin[0], dmax[0],
-                                    dmin[1], dmax[1]));
+        throw CaseError(fmt::format("{}: key '{}': a particle at ({:.4g}, {:.4g}) lies outside the domain "
+                                    "[{}, {}] x [{}, {}]", case_.file,
+                                    (P_.x[i] < dmin[0] || P_.y[i] < dmin[1]) ? "domain.min" : "domain.max", P_.x[i],
+                                    P_.y[i], dmin[0], dmax[0], dmin[1], dmax[1]));
   }
   try {
     // cells a little larger than the support: the list built at the half step stays valid
@@ -135,26 +232,20 @@ void Simulation::setup_particles() {
   Seeder S{P_, dx, rho_wall};
 
   // Estimate the particle count before allocating anything big.
-  double estimate = 0;
-  auto area_box = [&](Vec2 a, Vec2 b) { return std::max(0.0, (b[0] - a[0]) * (b[1] - a[1])); };
-  for (const auto& f : case_.fluids) {
-    if (f.is_box) estimate += area_box(f.min, f.max) / (dx * dx);
-    else {
-      Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
-      for (const auto& q : f.polygon) {
-        lo = {std::min(lo[0], q[0]), std::min(lo[1], q[1])};
-        hi = {std::max(hi[0], q[0]), std::max(hi[1], q[1])};
-      }
-      estimate += area_box(lo, hi) / (dx * dx);
-    }
-  }
-  if (case_.flume.enabled) estimate += case_.flume.length * case_.flume.depth / (dx * dx);
+  const Estimate est = estimate_particles(case_);
+  const double estimate = est.total;
   const double bytes_per_particle = 400;
-  const double limit_bytes = 16.0e9;
+  const double limit_bytes = memory_limit_bytes();
   if (estimate * bytes_per_particle > limit_bytes)
-    throw CaseError(fmt::format("{}: key 'resolution.dx': dx = {} gives about {:.3g} particles, which would need "
-                                "about {:.1f} GB of memory (limit {:.0f} GB); raise dx",
-                                case_.file, dx, estimate, estimate * bytes_per_particle / 1e9, limit_bytes / 1e9));
+    throw CaseError(fmt::format("{}: key 'resolution.dx': dx = {} gives about {:.3g} particles ({:.3g} of them in {}), "
+                                "which would need about {:.3g} GB of memory (limit {:.3g} GB); raise dx",
+                                case_.file, dx, estimate, est.largest, est.largest_part,
+                                estimate * bytes_per_particle / 1e9, limit_bytes / 1e9));
+  // about 1e10 point-in-polygon tests take some ten seconds or more: refuse rather than hang
+  if (est.work > 1.0e10)
+    throw CaseError(fmt::format("{}: key 'resolution.dx': placing the particles would take about {:.3g} "
+                                "point-in-polygon tests (most in {}; limit 1e10): use polygons with fewer points, "
+                                "fewer regions, or a larger dx", case_.file, est.work, est.work_part));
   P_.reserve(static_cast<std::size_t>(estimate * 1.2) + 1024);
 
   std::vector<Vec2> pts;
@@ -221,11 +312,11 @@ void Simulation::setup_particles() {
         }
     }
   };
-  auto wall_polygon = [&](const Polygon& poly, Kind kind, int body) {
+  auto wall_polygon = [&](const Polygon& poly, Kind kind, int body, const std::string& where) {
     FluidRegion r;
     r.is_box = false;
     r.polygon = poly;
-    r.where = case_.file;
+    r.where = where;
     pts.clear();
     fill_region(r, dx, pts);
     for (const auto& q : pts) S.wall(q[0], q[1], kind, body);
@@ -250,7 +341,7 @@ void Simulation::setup_particles() {
     switch (w.type) {
       case WallDef::Type::Box: wall_box(w); break;
       case WallDef::Type::Polyline: wall_polyline(w.points, w.layers, w.side == "right", Kind::Wall, -1); break;
-      case WallDef::Type::Polygon: wall_polygon(w.points, Kind::Wall, -1); break;
+      case WallDef::Type::Polygon: wall_polygon(w.points, Kind::Wall, -1, w.where); break;
     }
   }
 
@@ -311,13 +402,15 @@ void Simulation::setup_particles() {
         FluidRegion r;
         r.is_box = false;
         r.polygon = poly;
-        r.where = case_.file + " [boom.shape]";
+        r.where = case_.file + ": key 'boom.shape'";
         pts.clear();
         fill_region(r, dx, pts);
         for (const auto& q : pts) add_local(q[0], q[1]);
       }
     }
-    if (P_.size() == start) throw CaseError(fmt::format("{}: key 'boom': the boom shape holds no particle at dx = {}", case_.file, dx));
+    if (P_.size() == start)
+      throw CaseError(fmt::format("{}: key '{}': the boom shape holds no particle at dx = {}", case_.file,
+                                  bd.shapes.empty() ? "boom.float_width" : "boom.shape", dx));
     Body b;
     b.type = Body::Type::Boom;
     b.name = "boom";
@@ -343,8 +436,9 @@ void Simulation::setup_particles() {
     // the boom must sit inside the flume
     for (std::size_t i = start; i < P_.size(); ++i)
       if (P_.x[i] < 0 || P_.x[i] > case_.flume.length || P_.y[i] < 0)
-        throw CaseError(fmt::format("{}: key 'boom': the boom reaches outside the flume (a particle at "
-                                    "({:.3f}, {:.3f})); move boom.x0 or shorten the skirt", case_.file, P_.x[i], P_.y[i]));
+        throw CaseError(fmt::format("{}: key '{}': the boom reaches outside the flume (a particle at "
+                                    "({:.3f}, {:.3f})); move boom.x0 or shorten the skirt", case_.file,
+                                    P_.y[i] < 0 ? "boom.skirt_length" : "boom.x0", P_.x[i], P_.y[i]));
   }
   for (auto& b : bodies_) {
     b.particles = 0;
@@ -378,8 +472,10 @@ void Simulation::setup_particles() {
   for (std::size_t i = 0; i < P_.size(); ++i) P_.id[i] = static_cast<std::int32_t>(i);
 
   if (fluid_count() == 0)
-    throw CaseError(fmt::format("{}: the geometry yields no fluid particles at dx = {} (regions smaller than dx, "
-                                "or all inside walls)", case_.file, dx));
+    throw CaseError(fmt::format("{}: the geometry yields no fluid particles at resolution.dx = {} (the {} smaller "
+                                "than dx, or inside walls)",
+                                case_.fluids.empty() ? case_.file + ": key 'flume.depth'" : case_.fluids.front().where,
+                                dx, case_.fluids.empty() ? "water is" : "[[fluid]] regions are"));
 }
 
 void Simulation::setup_bodies() {

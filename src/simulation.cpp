@@ -82,6 +82,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
   const double sup2 = Kc.support() * Kc.support();
   const double h = d.h, eta = 0.01 * h * h;
   const bool sps = d.cs.smagorinsky_cs > 0;
+  const bool kgc = d.cs.kernel_correction;
   const double delta = d.cs.delta_sph;
   const double c0 = d.c0;
   const double w0 = Kc.W(0.0);
@@ -104,6 +105,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
     const int pha = PH[a];
     double drho = 0, ws = w0 * M[a] / rhoa;
     double dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
+    double mxx = 0, mxy = 0, myy = 0;
     for_each_candidate(grid, grid.cell_of[a], [&](std::uint32_t b) {
       if (b == a) return;
       const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
@@ -124,6 +126,11 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
         drho += terms::continuity(false, rhoa, mb, rhob, uabx, uaby, gx, gy);
       }
       ws += Kc.W(r) * Vb;
+      if (kgc) {
+        mxx -= Vb * rx * gx;
+        mxy -= Vb * rx * gy;
+        myy -= Vb * ry * gy;
+      }
       if (sps) {
         dudx -= Vb * uabx * gx;
         dudy -= Vb * uabx * gy;
@@ -133,6 +140,12 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
     });
     P.drho[a] = drho;
     P.wsum[a] = ws;
+    if (kgc) {
+      const auto L = terms::correction_matrix(mxx, mxy, myy);
+      P.cxx[a] = L.xx;
+      P.cxy[a] = L.xy;
+      P.cyy[a] = L.yy;
+    }
     if (sps) {
       gxx[a] = dudx;
       gxy[a] = dudy;
@@ -177,6 +190,13 @@ static void force_pass(const PassData& d, bool wall_reactions) {
   const double* RXX = P.rxx.data();
   const double* RXY = P.rxy.data();
   const double* RYY = P.ryy.data();
+  const double* NUT = P.nut.data();
+  const double* GVX = P.gvx.data();
+  const double* GVY = P.gvy.data();
+  const double* CXX = P.cxx.data();
+  const double* CXY = P.cxy.data();
+  const double* CYY = P.cyy.data();
+  const bool kgc = cs.kernel_correction;
   const std::uint8_t* KIND = P.kind.data();
   const std::int16_t* PH = P.phase.data();
 
@@ -188,6 +208,9 @@ static void force_pass(const PassData& d, bool wall_reactions) {
       const int pha = PH[a];
       const double rhoa = RHO[a], pa = PR[a], mua = mu[static_cast<std::size_t>(pha)];
       const double rxxa = RXX[a], rxya = RXY[a], ryya = RYY[a];
+      // the wall's viscous stress carries the eddy viscosity too (Smagorinsky wall friction)
+      const double mua_wall = mua + rhoa * NUT[a];
+      const terms::Sym2 La = kgc ? terms::Sym2{CXX[a], CXY[a], CYY[a]} : terms::Sym2{};
       double ax = gxg, ay = gyg;
       for_each_candidate(grid, cell, [&](std::uint32_t b) {
         if (b == a) return;
@@ -202,7 +225,9 @@ static void force_pass(const PassData& d, bool wall_reactions) {
           const int phb = PH[b];
           const bool same = pha == phb;
           const double mb = M[b], rhob = RHO[b];
-          const auto fp = terms::pressure(terms::interface_coefficient(same, cp), mb, pa, rhoa, PR[b], rhob, gx, gy);
+          const auto fp = kgc ? terms::pressure_corrected(terms::interface_coefficient(same, cp), mb, pa, rhoa, La, PR[b],
+                                                          rhob, terms::Sym2{CXX[b], CXY[b], CYY[b]}, gx, gy)
+                              : terms::pressure(terms::interface_coefficient(same, cp), mb, pa, rhoa, PR[b], rhob, gx, gy);
           ax += fp.x;
           ay += fp.y;
           if (laminar) {
@@ -224,7 +249,9 @@ static void force_pass(const PassData& d, bool wall_reactions) {
         } else {
           const double Vb = M[b] / RHO[b];
           const double pw = extrapolated ? PR[b] : terms::wall_pressure(hydro_wall, pa, rhoa, gvx, gvy, rx, ry);
-          const auto fw = terms::wall_force(Vb, rhoa, pa, pw, mua, no_slip, rx, ry, r2, eta, gx, gy, uabx, uaby);
+          const double cgx = La.xx * gx + La.xy * gy, cgy = La.xy * gx + La.yy * gy;
+          const auto fw = terms::wall_force(Vb, rhoa, pa, pw, mua_wall, no_slip, rx, ry, r2, eta, cgx, cgy,
+                                            vxa - GVX[b], vya - GVY[b], gx, gy);
           ax += fw.x;
           ay += fw.y;
           if (alpha_av > 0) {
@@ -257,9 +284,12 @@ static void force_pass(const PassData& d, bool wall_reactions) {
         const double dw = Kc.dWdr(r) / r;
         const double gx = dw * rx, gy = dw * ry;
         const double rhof = RHO[f];
-        const double muf = mu[static_cast<std::size_t>(PH[f])];
+        const double muf = mu[static_cast<std::size_t>(PH[f])] + rhof * NUT[f];
         const double pw = extrapolated ? PR[a] : terms::wall_pressure(hydro_wall, PR[f], rhof, gvx, gvy, rx, ry);
-        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, muf, no_slip, rx, ry, r2, eta, gx, gy, VX[f] - vxa, VY[f] - vya);
+        const terms::Sym2 Lf = kgc ? terms::Sym2{CXX[f], CXY[f], CYY[f]} : terms::Sym2{};
+        const double cgx = Lf.xx * gx + Lf.xy * gy, cgy = Lf.xy * gx + Lf.yy * gy;
+        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, muf, no_slip, rx, ry, r2, eta, cgx, cgy,
+                                           VX[f] - GVX[a], VY[f] - GVY[a], gx, gy);
         double accx = acc.x, accy = acc.y;
         if (alpha_av > 0) {
           const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhof * Va, rhof, rhof, rx, ry, r2, eta,
@@ -293,11 +323,12 @@ static void wall_pressure_pass(const PassData& d) {
   const std::size_t n = P.size();
   const double sup2 = Kc.support() * Kc.support();
   const double gvx = d.cs.gravity[0], gvy = d.cs.gravity[1];
+  const bool extrapolate_p = d.cs.wall_pressure == Case::WallPressure::Extrapolated;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t w = 0; w < n; ++w) {
     if (P.kind[w] == kFluid) continue;
     const double xw = P.x[w], yw = P.y[w];
-    double num = 0, den = 0;
+    double num = 0, den = 0, ux = 0, uy = 0;
     for_each_candidate(grid, grid.cell_of[w], [&](std::uint32_t f) {
       if (P.kind[f] != kFluid) return;
       const double rx = grid.dx_image(xw - P.x[f]), ry = yw - P.y[f];
@@ -305,15 +336,21 @@ static void wall_pressure_pass(const PassData& d) {
       if (r2 >= sup2) return;
       const double wk = Kc.W(std::sqrt(r2));
       num += (P.p[f] + P.rho[f] * (gvx * rx + gvy * ry)) * wk;
+      ux += P.vx[f] * wk;
+      uy += P.vy[f] * wk;
       den += wk;
     });
-    const double pw = den > 0 ? num / den : 0.0;
-    P.p[w] = pw > 0 ? pw : 0.0;
+    if (extrapolate_p) {
+      const double pw = den > 0 ? num / den : 0.0;
+      P.p[w] = pw > 0 ? pw : 0.0;
+    }
+    P.gvx[w] = den > 0 ? 2.0 * P.vx[w] - ux / den : P.vx[w];
+    P.gvy[w] = den > 0 ? 2.0 * P.vy[w] - uy / den : P.vy[w];
   }
 }
 
 void Simulation::wall_pressures() {
-  if (case_.wall_pressure != Case::WallPressure::Extrapolated) return;
+  if (case_.wall_pressure != Case::WallPressure::Extrapolated && !case_.wall_no_slip) return;
   const double t0 = omp_get_wtime();
   const PassData d{case_, grid_, P_, mu_, nu_, c0_, K_.h};
   switch (case_.kernel) {

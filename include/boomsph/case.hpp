@@ -119,6 +119,7 @@ struct Case {
   // "mirror_hydrostatic" (p_b = p_a + rho_a g.(r_b - r_a))
   enum class WallPressure { Extrapolated, Mirror, MirrorHydrostatic } wall_pressure = WallPressure::Extrapolated;
   bool hydrostatic_init = true;
+  bool kernel_correction = true;   // corrected kernel gradient in the pressure term (Bonet & Lok)
   Vec2 body_force{0.0, 0.0};       // extra uniform acceleration (Poiseuille driving force)
 
   // time

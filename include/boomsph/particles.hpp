@@ -18,10 +18,15 @@ struct Particles {
   std::vector<double> rhoh;
   // reaction of the fluid on a wall or body particle, eq. (21) (force, N per metre)
   std::vector<double> fx, fy;
+  // no-slip ghost velocity of a wall or body particle: 2 u_wall - (Shepard average of the fluid
+  // velocity around it), Adami et al. 2012
+  std::vector<double> gvx, gvy;
   // body-frame coordinates of a body particle (unused for others)
   std::vector<double> lx, ly;
   // Reynolds stress R (eq. 7) per particle: xx, xy, yy; eddy viscosity
   std::vector<double> rxx, rxy, ryy, nut;
+  // kernel gradient correction L = (sum_b V_b r_ba (x) grad W_ab)^-1 (symmetric: xx, xy, yy)
+  std::vector<double> cxx, cxy, cyy;
   // kernel sum  sum_b W_ab V_b  of eq. (19), for the free-surface rule and output
   std::vector<double> wsum;
   std::vector<std::int32_t> id;
@@ -43,13 +48,13 @@ struct Particles {
   std::size_t bytes() const;
 
   template <class F> void for_each_double_array(F&& f) {
-    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &lx, &ly, &rxx,
-                    &rxy, &ryy, &nut, &wsum})
+    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
+                    &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum})
       f(*a);
   }
   template <class F> void for_each_double_array(F&& f) const {
-    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &lx, &ly, &rxx,
-                    &rxy, &ryy, &nut, &wsum})
+    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
+                    &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum})
       f(*a);
   }
 };

@@ -28,6 +28,28 @@ inline V2 pressure(double cab, double m_b, double p_a, double rho_a, double p_b,
   return {f * gx, f * gy};
 }
 
+/// Pressure acceleration with the corrected kernel gradient: -(1 + C_ab) m_b (p_a/rho_a^2 L_a
+/// + p_b/rho_b^2 L_b) grad_a W_ab. Antisymmetric in a, b (momentum is conserved) and exact for a
+/// linear pressure field where L is uniform. L = (lxx, lxy; lxy, lyy).
+struct Sym2 {
+  double xx = 1, xy = 0, yy = 1;
+};
+inline V2 pressure_corrected(double cab, double m_b, double p_a, double rho_a, const Sym2& La, double p_b,
+                             double rho_b, const Sym2& Lb, double gx, double gy) {
+  const double fa = -(1.0 + cab) * m_b * p_a / (rho_a * rho_a);
+  const double fb = -(1.0 + cab) * m_b * p_b / (rho_b * rho_b);
+  return {fa * (La.xx * gx + La.xy * gy) + fb * (Lb.xx * gx + Lb.xy * gy),
+          fa * (La.xy * gx + La.yy * gy) + fb * (Lb.xy * gx + Lb.yy * gy)};
+}
+
+/// The correction matrix from M = sum_b V_b r_ba (x) grad_a W_ab: L = M^-1 where M is well
+/// conditioned (det >= 0.5, a particle with a full neighbourhood), the identity elsewhere.
+inline Sym2 correction_matrix(double mxx, double mxy, double myy) {
+  const double det = mxx * myy - mxy * mxy;
+  if (!(det >= 0.5) || !(mxx > 0) || !(myy > 0)) return {};
+  return {myy / det, -mxy / det, mxx / det};
+}
+
 /// Laminar viscosity (14): m_b (mu_a + mu_b) (r_ab . grad W) / (rho_a rho_b (r^2 + eta)) u_ab.
 inline V2 laminar(double m_b, double mu_a, double mu_b, double rho_a, double rho_b, double rx,
                   double ry, double r2, double eta, double gx, double gy, double uabx, double uaby) {
@@ -69,12 +91,15 @@ inline double density_diffusion(double delta, double h, double c, double rho_a, 
 /// correction p_b = p_a + rho_a g.(r_b - r_a) the pressure the wall carries follows the fluid's
 /// hydrostatic gradient, and the term reads -(V_b / rho_a)(p_a + p_b) grad W. Pressures are
 /// clamped at 0: a tensile pressure does not pull fluid into a wall. The viscous part is
-/// (2 V_b mu_a / rho_a) (r.gradW)/(r^2 + eta) u_ab (no-slip).
+/// (2 V_b mu_a / rho_a) (r.gradW)/(r^2 + eta) u_ab (no-slip), where u_ab = u_a - u_ghost and the
+/// ghost velocity of the wall particle mirrors the fluid about the wall's own velocity.
 inline V2 wall_force(double V_b, double rho_a, double p_a, double p_b, double mu_a, bool no_slip, double rx,
-                     double ry, double r2, double eta, double gx, double gy, double uabx, double uaby) {
+                     double ry, double r2, double eta, double cgx, double cgy, double uabx, double uaby, double gx,
+                     double gy) {
+  // (cgx, cgy): the (possibly corrected) kernel gradient for the pressure part; (gx, gy): the plain one
   const double pa = p_a > 0.0 ? p_a : 0.0, pb = p_b > 0.0 ? p_b : 0.0;
   const double fp = -V_b / rho_a * (pa + pb);
-  double fx = fp * gx, fy = fp * gy;
+  double fx = fp * cgx, fy = fp * cgy;
   if (no_slip) {
     const double fv = 2.0 * V_b * mu_a / rho_a * (rx * gx + ry * gy) / (r2 + eta);
     fx += fv * uabx;

@@ -23,6 +23,7 @@ struct PictureInput {
   double h = 0.013;     // smoothing length (velocity interpolation radius)
   double time = 0;
   std::string title;
+  std::string body_label = "moving body";  // legend entry for kind 2 particles (e.g. "boom")
 };
 
 struct PictureOptions {
@@ -46,5 +47,63 @@ void render_run_pictures(const std::string& dir, const Simulation& sim, long out
 /// Called at the end of a run: animation (if asked), plots and report.html.
 void finish_run_pictures(const std::string& dir, const Simulation& sim,
                          const std::vector<std::pair<double, std::string>>& snapshots);
+
+// ---------------------------------------------------------------------------------------
+// Additions: helpers the runner's three calls are built from, public for tests and tools.
+
+/// An opaque sRGB colour.
+struct Rgb {
+  std::uint8_t r = 0, g = 0, b = 0;
+  bool operator==(const Rgb&) const = default;
+};
+
+/// Colour of fluid phase `phase` given all phase names: a phase whose name contains "water"
+/// is light blue; oils take orange ("light"), brown ("heavy"), black, vermillion, purple and
+/// yellow tones (Okabe-Ito based, colour-blind friendly), in that order.
+Rgb phase_colour(const std::vector<std::string>& phase_names, int phase);
+Rgb wall_colour();  // kind 1: grey
+Rgb body_colour();  // kind 2 (boom, flap): dark red
+
+/// The index of the water phase among the names ("water" in the name; else 0).
+int water_phase_index(const std::vector<std::string>& phase_names);
+
+/// Size (width, height) in pixels of the picture render_png draws for these inputs.
+/// It depends on the view, the options and the phase names only (so frames of one
+/// animation share a size), never on the velocities.
+std::pair<int, int> picture_size(const PictureInput& in, const PictureOptions& opt);
+
+/// Draw one picture and return the PNG file's bytes.
+std::string render_png_data(const PictureInput& in, const PictureOptions& opt);
+
+/// The view box render_png uses when opt.view_auto: the particles' bounding box plus a margin.
+std::array<double, 4> auto_view(const PictureInput& in);
+
+/// The view of the case's output.zoom for the simulation's current state: with a boom,
+/// [xmin, xmax] are offsets from the boom centre and [ymin, ymax] offsets from its design
+/// (rest) height; without a boom they are absolute coordinates. Empty if no zoom is set.
+std::vector<double> zoom_view(const Simulation& sim);
+
+/// Assemble an animated PNG (APNG) from PNG files of equal size and colour type (as written
+/// by render_png). Frames of another size are left out. Written atomically.
+/// Returns the number of frames written; throws IoError if none can be.
+int write_apng(const std::vector<std::string>& png_files, int fps, const std::string& path);
+
+/// Full path of an executable found on PATH, or "" if there is none.
+std::string find_on_path(const std::string& name);
+
+/// Run a program (argv[0] is looked up on PATH unless it holds a '/') with its standard
+/// output and error appended to log_path ("" for /dev/null). Returns its exit status, or
+/// -1 if it could not be started, or 124 if it ran longer than timeout_s (then it is killed).
+int run_program(const std::vector<std::string>& argv, const std::string& log_path, double timeout_s);
+
+/// One picture that a run drew, as listed in DIR/pictures/index.json.
+struct PictureRecord {
+  std::string file;  // relative to the run folder, e.g. "pictures/pic_00012.png"
+  double time = 0;
+  long output = -1;  // output index, -1 if none
+  bool zoom = false;
+};
+/// Read DIR/pictures/index.json (empty if absent or unreadable), sorted by time, full views first.
+std::vector<PictureRecord> read_picture_index(const std::string& dir);
 
 }  // namespace boomsph
