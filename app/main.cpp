@@ -36,6 +36,12 @@ int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
   } catch (const CaseError& e) {
     fmt::print(stderr, "boomsph: error: {}\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "boomsph: out of memory; raise resolution.dx\n");
+    return 4;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "boomsph: internal error: {}\n", e.what());
+    return 5;
   }
 }
 

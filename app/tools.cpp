@@ -1,8 +1,307 @@
+// `boomsph paper` and `boomsph bench`.
 #include "boomsph/tools.hpp"
 
+#include <fmt/format.h>
+#include <omp.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "boomsph/case.hpp"
+#include "boomsph/error.hpp"
+#include "boomsph/output.hpp"
+#include "boomsph/report.hpp"
+#include "boomsph/runner.hpp"
+#include "boomsph/simulation.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
 
 namespace boomsph {
-void add_tool_subcommands(CLI::App&, int&) {}
-int run_tool_subcommands(CLI::App&, int) { return 2; }
+
+namespace {
+
+struct PaperRun {
+  const char* name;
+  const char* figure;
+  const char* side;
+  const char* caption;
+  bool paper_failed;
+  const char* paper_outcome;
+  std::vector<std::string> paper_modes;
+};
+
+const std::vector<PaperRun>& paper_runs() {
+  static const std::vector<PaperRun> runs = {
+      {"fig4-light", "4", "left", "light oil, skirt 10°, 0.7 m/s, no waves", false,
+       "a little oil escapes at first, then the slick is contained", {}},
+      {"fig4-heavy", "4", "right", "heavy oil, skirt 10°, 0.7 m/s, no waves", true,
+       "fails repeatedly under the skirt (entrainment + drainage)", {"entrainment", "drainage"}},
+      {"fig5-u03", "5", "left", "heavy oil, skirt 0°, 0.3 m/s, no waves", false, "contained", {}},
+      {"fig5-u07", "5", "right", "heavy oil, skirt 0°, 0.7 m/s, no waves", true,
+       "fails (drainage + critical accumulation)", {"drainage", "critical_accumulation"}},
+      {"fig6-minus30", "6", "left", "light oil, skirt −30°, 0.7 m/s, no waves", false, "contained", {}},
+      {"fig6-plus30", "6", "right", "light oil, skirt +30°, 0.7 m/s, no waves", true, "fails (planing)", {"planing"}},
+      {"fig7-calm", "7", "left", "heavy oil, skirt 0°, 0.5 m/s, no waves", false, "contained", {}},
+      {"fig7-waves", "7", "right", "heavy oil, skirt 0°, 0.5 m/s, waves θ = 6° sin(πt)", true,
+       "fails periodically (splash-over and under-skirt loss)", {"splash_over", "drainage"}},
+  };
+  return runs;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const auto p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("boomsph") : p.string();
+}
+
+int spawn(const std::vector<std::string>& args, const std::string& log) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    FILE* f = std::freopen(log.c_str(), "w", stderr);
+    (void)f;
+    if (!std::freopen("/dev/null", "w", stdout)) _exit(127);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int cmd_paper(const std::string& out, const std::string& cases_dir, const std::vector<std::string>& sets, int jobs,
+              const std::vector<std::string>& only, bool force) {
+  if (!fs::exists(cases_dir)) {
+    fmt::print(stderr, "boomsph: error: {}: the paper's case folder is missing (use --cases DIR)\n", cases_dir);
+    return 2;
+  }
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  if (jobs <= 0) jobs = static_cast<int>(cores);
+  const int threads = std::max(1, static_cast<int>(cores) / jobs);
+  fs::create_directories(out);
+  std::vector<const PaperRun*> todo;
+  for (const auto& r : paper_runs())
+    if (only.empty() || std::find(only.begin(), only.end(), r.name) != only.end()) todo.push_back(&r);
+  // load each case first: a bad --set fails before anything runs
+  for (const auto* r : todo) {
+    try {
+      load_case(cases_dir + "/" + r->name + ".toml", sets);
+    } catch (const CaseError& e) {
+      fmt::print(stderr, "boomsph: error: {}\n", e.what());
+      return 2;
+    }
+  }
+  std::map<int, const PaperRun*> running;
+  std::map<std::string, int> status;
+  std::size_t next = 0;
+  fmt::print("boomsph paper: {} runs, {} at a time, {} thread(s) each, into {}\n", todo.size(), jobs, threads, out);
+  auto launch = [&](const PaperRun* r) {
+    const std::string dir = out + "/" + r->name;
+    std::vector<std::string> args = {self_exe(), "run", cases_dir + "/" + r->name + ".toml", "--out", dir,
+                                     "--threads", std::to_string(threads), "--no-progress"};
+    if (force) args.push_back("--force");
+    for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+    fs::create_directories(dir);
+    const int pid = spawn(args, out + "/" + r->name + ".log");
+    running[pid] = r;
+  };
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < jobs) launch(todo[next++]);
+    int st = 0;
+    const pid_t pid = ::wait(&st);
+    if (pid < 0) break;
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    status[it->second->name] = rc;
+    fmt::print("  {} finished (exit {})\n", it->second->name, rc);
+    running.erase(it);
+  }
+  // the tables
+  json pj = json::array();
+  std::string md = "# The paper's eight runs: Yang & Liu (2013) beside boomsph\n\n";
+  md += "| figure | run | paper | boomsph | escaped fraction | failure modes | agrees | wall time (s) |\n";
+  md += "|---|---|---|---|---|---|---|---|\n";
+  std::vector<PaperRunInfo> infos;
+  for (const auto* r : todo) {
+    json j;
+    j["name"] = r->name;
+    j["figure"] = std::string("Figure ") + r->figure + " " + r->side;
+    j["caption"] = r->caption;
+    j["paper_outcome"] = r->paper_outcome;
+    j["paper_failed"] = r->paper_failed;
+    j["exit_status"] = status.count(r->name) ? status[r->name] : -1;
+    json s;
+    std::ifstream in(out + "/" + r->name + "/summary.json");
+    bool have = false;
+    if (in) {
+      try {
+        in >> s;
+        have = true;
+      } catch (const json::exception&) {
+      }
+    }
+    PaperRunInfo info;
+    info.name = r->name;
+    info.figure = r->figure;
+    info.side = r->side;
+    info.caption = r->caption;
+    info.paper_outcome = r->paper_outcome;
+    info.run_dir = r->name;
+    std::string ours = "did not finish", agrees = "n/a", modes_s;
+    if (have && s.contains("failed")) {
+      const bool failed = s["failed"].get<bool>();
+      const auto modes = s.value("failure_mode", std::vector<std::string>{});
+      for (const auto& m : modes) modes_s += (modes_s.empty() ? "" : ", ") + m;
+      ours = failed ? "fails" : "contained";
+      agrees = failed == r->paper_failed ? "yes" : "**no**";
+      j["failed"] = failed;
+      j["failure_mode"] = modes;
+      j["oil_escaped_fraction"] = s.value("oil_escaped_fraction", 0.0);
+      j["failure_time"] = s.value("failure_time", json(nullptr));
+      j["wall_seconds"] = s.value("wall_seconds", 0.0);
+      j["agrees"] = failed == r->paper_failed;
+      info.failed = failed;
+      info.modes = modes;
+      info.escaped_fraction = s.value("oil_escaped_fraction", 0.0);
+      info.wall_seconds = s.value("wall_seconds", 0.0);
+      info.our_outcome = failed ? "fails (" + modes_s + ")" : "contained";
+      md += fmt::format("| {} {} | {} | {} | {} | {:.3f} | {} | {} | {:.0f} |\n", r->figure, r->side, r->name,
+                        r->paper_outcome, ours, info.escaped_fraction, modes_s.empty() ? "—" : modes_s, agrees,
+                        info.wall_seconds);
+    } else {
+      info.our_outcome = "did not finish";
+      md += fmt::format("| {} {} | {} | {} | did not finish (exit {}, see {}.log) | | | n/a | |\n", r->figure, r->side,
+                        r->name, r->paper_outcome, j["exit_status"].get<int>(), r->name);
+    }
+    pj.push_back(j);
+    infos.push_back(info);
+  }
+  md += "\nSettings: ";
+  md += sets.empty() ? std::string("the paper's (cases/paper)") : fmt::format("cases/paper with --set {}", fmt::join(sets, " --set "));
+  md += ". A run fails when more than failure.threshold (5%) of the released oil escapes after the initial transient.\n";
+  md += "Where boomsph differs from the paper, docs/paper.md discusses why.\n";
+  write_file_atomic(out + "/paper.md", md);
+  write_file_atomic(out + "/paper.json", json{{"runs", pj}, {"overrides", sets}}.dump(2) + "\n");
+  try {
+    write_paper_index(out, infos);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "boomsph: warning: index.html not written: {}\n", e.what());
+  }
+  fmt::print("{}", md);
+  for (const auto& [n, rc] : status)
+    if (rc != 0) return 1;
+  return 0;
+}
+
+int cmd_bench(const std::string& case_path, const std::vector<std::string>& sets, long steps, long warmup,
+              int threads, const std::string& out) {
+  try {
+    if (threads > 0) omp_set_num_threads(threads);
+    const Case c = load_case(case_path, sets);
+    Simulation sim(c);
+    for (long i = 0; i < warmup; ++i) sim.step();
+    const StepTimes t0 = sim.times();
+    double pairs = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (long i = 0; i < steps; ++i) {
+      sim.step();
+      pairs += static_cast<double>(sim.pairs_last_step());
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const StepTimes& t1 = sim.times();
+    struct rusage ru {};
+    getrusage(RUSAGE_SELF, &ru);
+    const double peak = static_cast<double>(ru.ru_maxrss) * 1024.0;
+    const double nf = static_cast<double>(sim.fluid_count());
+    json j;
+    j["case"] = c.name;
+    j["particles"] = sim.particles().size();
+    j["fluid_particles"] = sim.fluid_count();
+    j["steps"] = steps;
+    j["threads"] = threads > 0 ? threads : omp_get_max_threads();
+    j["wall_seconds"] = wall;
+    j["fluid_particle_steps_per_second"] = nf * static_cast<double>(steps) / wall;
+    j["pairs_per_second"] = pairs / wall;
+    j["phase_seconds"] = {{"neighbour_search", t1.neighbour - t0.neighbour},
+                          {"interactions", t1.interaction - t0.interaction},
+                          {"integration", t1.integration - t0.integration},
+                          {"bodies", t1.bodies - t0.bodies},
+                          {"output", t1.output - t0.output}};
+    j["peak_bytes_per_particle"] = peak / static_cast<double>(sim.particles().size());
+    j["array_bytes_per_particle"] = static_cast<double>(sim.bytes()) / static_cast<double>(sim.particles().size());
+    j["simulated_time"] = sim.time();
+    j["version"] = version();
+    const std::string path = out.empty() ? std::string("bench.json") : out;
+    write_file_atomic(path, j.dump(2) + "\n");
+    fmt::print("{}: {} particles ({} fluid), {} steps on {} threads in {:.3f} s: {:.4g} fluid-particle-steps/s, "
+               "{:.4g} pairs/s, peak {:.0f} bytes/particle -> {}\n",
+               c.name, sim.particles().size(), sim.fluid_count(), steps, j["threads"].get<int>(), wall,
+               j["fluid_particle_steps_per_second"].get<double>(), pairs / wall, j["peak_bytes_per_particle"].get<double>(),
+               path);
+    return 0;
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "boomsph: error: {}\n", e.what());
+    return 2;
+  } catch (const InstabilityError& e) {
+    fmt::print(stderr, "boomsph: the run went unstable: {}\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "boomsph: error: {}\n", e.what());
+    return 4;
+  }
+}
+
+struct Opts {
+  std::string paper_out, paper_cases = std::string(BOOMSPH_SOURCE_DIR) + "/cases/paper";
+  std::vector<std::string> paper_sets, paper_only;
+  int paper_jobs = 0;
+  bool paper_force = false;
+  std::string bench_case, bench_out;
+  std::vector<std::string> bench_sets;
+  long bench_steps = 200, bench_warmup = 20;
+};
+Opts g_opts;
+CLI::App* g_paper = nullptr;
+CLI::App* g_bench = nullptr;
+
+}  // namespace
+
+void add_tool_subcommands(CLI::App& app, int& threads) {
+  auto& o = g_opts;
+  g_paper = app.add_subcommand("paper", "Run the paper's eight cases (Figures 4-7) and compare with the paper");
+  g_paper->add_option("--out,-o", o.paper_out, "Output folder (one subfolder per run, paper.md, paper.json)")->required();
+  g_paper->add_option("--set", o.paper_sets, "Override a value in every case: section.key=value");
+  g_paper->add_option("--jobs", o.paper_jobs, "Runs at once (default: one per core)");
+  g_paper->add_option("--only", o.paper_only, "Run only these (e.g. fig5-u07)");
+  g_paper->add_option("--cases", o.paper_cases, "Folder holding the paper's case files");
+  g_paper->add_flag("--force", o.paper_force, "Overwrite earlier runs in the folder");
+  g_bench = app.add_subcommand("bench", "Time a case for S steps after a warm-up; writes bench.json");
+  g_bench->add_option("case", o.bench_case, "Case file")->required();
+  g_bench->add_option("--steps", o.bench_steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
+  g_bench->add_option("--warmup", o.bench_warmup, "Untimed steps first")->check(CLI::Range(0L, 100000000L));
+  g_bench->add_option("--set", o.bench_sets, "Override a case value: section.key=value");
+  g_bench->add_option("--output,-o", o.bench_out, "Where to write bench.json (default: ./bench.json)");
+  g_bench->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+}
+
+int run_tool_subcommands(CLI::App&, int threads) {
+  auto& o = g_opts;
+  if (g_paper && *g_paper) return cmd_paper(o.paper_out, o.paper_cases, o.paper_sets, o.paper_jobs, o.paper_only, o.paper_force);
+  if (g_bench && *g_bench) return cmd_bench(o.bench_case, o.bench_sets, o.bench_steps, o.bench_warmup, threads, o.bench_out);
+  return 2;
+}
+
 }  // namespace boomsph

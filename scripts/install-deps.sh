@@ -4,6 +4,8 @@ set -euo pipefail
 PKGS=(cmake g++ make libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
       python3-vtk9 python3-numpy python3-matplotlib)
+# --with-browser: also Chromium (report screenshots in the tests) and ffmpeg (MP4 animations)
+if [ "${1:-}" = "--with-browser" ]; then PKGS+=(chromium ffmpeg); fi
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1141,9 +1141,6 @@ std::vector<PictureRecord> read_picture_index(const std::string& dir) {
 std::vector<double> zoom_view(const Simulation& sim) {
   const Case& c = sim.config();
   if (c.zoom.size() != 4) return {};
-  for (const auto& b : sim.bodies())
-    if (b.type == Body::Type::Boom)
-      return {b.xc + c.zoom[0], b.xc + c.zoom[1], b.y_design + c.zoom[2], b.y_design + c.zoom[3]};
   return c.zoom;
 }
 

@@ -326,8 +326,8 @@ std::string parameters_html(const Case& c, const json& summary) {
   s += row("Pictures at", numbers_text(c.picture_times) + (c.picture_every > 0 ? fmt::format("; every {} outputs", c.picture_every) : ""));
   s += row("Animation", yes_no(c.animation));
   if (c.zoom.size() == 4)
-    s += row("Zoom window", fmt::format("x [{}, {}], y [{}, {}] m{}", num(c.zoom[0]), num(c.zoom[1]), num(c.zoom[2]),
-                                        num(c.zoom[3]), c.boom.enabled ? " from the boom centre" : ""));
+    s += row("Zoom window", fmt::format("x ∈ [{}, {}] m, y ∈ [{}, {}] m", num(c.zoom[0]), num(c.zoom[1]), num(c.zoom[2]),
+                                        num(c.zoom[3])));
   s += "</table>\n";
   // phases
   std::vector<std::string> names;

@@ -396,7 +396,8 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
       }
     }
   }
-  if (st.csv_rows.empty() || sim.time() > st.pvd.back().first + eps) do_output();
+  const double last_out = st.output_index > 0 ? static_cast<double>(st.output_index - 1) * c.output_interval : -1.0;
+  if (st.csv_rows.empty() || sim.time() > last_out + eps) do_output();
   if (tty) fmt::print("\n");
   write_checkpoint(dir, sim, oil, st, wall());
   const json j = summary_json(sim, oil, st, wall(), threads, "finished");
@@ -428,6 +429,9 @@ int guarded(const std::function<int()>& f) {
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "boomsph: out of memory; raise resolution.dx\n");
     return 4;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "boomsph: internal error: {}\n", e.what());
+    return 5;
   }
 }
 
@@ -443,13 +447,14 @@ int run_case(const RunOptions& opt) {
     if (dir_holds_run(opt.out_dir) && !opt.force)
       throw IoError(fmt::format("{}: holds another run; use --force to overwrite it, or choose another --out",
                                 opt.out_dir));
+    Simulation sim(c);  // built before anything is removed: a case that fails here destroys nothing
     if (opt.force && dir_holds_run(opt.out_dir)) {
-      for (const char* f : {"summary.json", "checkpoint.bin", "timeseries.csv", "run.json", "snapshots.pvd", "case.toml"})
+      for (const char* f : {"summary.json", "checkpoint.bin", "timeseries.csv", "run.json", "snapshots.pvd", "case.toml",
+                            "report.html"})
         fs::remove(opt.out_dir + "/" + f);
       fs::remove_all(opt.out_dir + "/snapshots");
       fs::remove_all(opt.out_dir + "/pictures");
     }
-    Simulation sim(c);
     fs::create_directories(opt.out_dir);
     // keep the case with the run, so that resume and reports need nothing else
     fs::copy_file(opt.case_path, opt.out_dir + "/case.toml", fs::copy_options::overwrite_existing);

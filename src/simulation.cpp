@@ -233,8 +233,10 @@ static void force_pass(const PassData& d, bool wall_reactions) {
           if (laminar) {
             const auto fv = terms::laminar(mb, mua, mu[static_cast<std::size_t>(phb)], rhoa, rhob, rx, ry, r2, eta, gx,
                                            gy, uabx, uaby);
-            ax += fv.x;
-            ay += fv.y;
+            // with the kernel correction the Laplacian is normalised the same way (symmetric in a, b)
+            const double fc = kgc ? 0.25 * (La.xx + La.yy + CXX[b] + CYY[b]) : 1.0;
+            ax += fc * fv.x;
+            ay += fc * fv.y;
           }
           if (sps) {
             const auto fr = terms::reynolds_stress(mb, rhoa, rxxa, rxya, ryya, rhob, RXX[b], RXY[b], RYY[b], gx, gy);
@@ -250,7 +252,8 @@ static void force_pass(const PassData& d, bool wall_reactions) {
           const double Vb = M[b] / RHO[b];
           const double pw = extrapolated ? PR[b] : terms::wall_pressure(hydro_wall, pa, rhoa, gvx, gvy, rx, ry);
           const double cgx = La.xx * gx + La.xy * gy, cgy = La.xy * gx + La.yy * gy;
-          const auto fw = terms::wall_force(Vb, rhoa, pa, pw, mua_wall, no_slip, rx, ry, r2, eta, cgx, cgy,
+          const double fcw = kgc ? 0.5 * (La.xx + La.yy) : 1.0;
+          const auto fw = terms::wall_force(Vb, rhoa, pa, pw, fcw * mua_wall, no_slip, rx, ry, r2, eta, cgx, cgy,
                                             vxa - GVX[b], vya - GVY[b], gx, gy);
           ax += fw.x;
           ay += fw.y;
@@ -288,7 +291,8 @@ static void force_pass(const PassData& d, bool wall_reactions) {
         const double pw = extrapolated ? PR[a] : terms::wall_pressure(hydro_wall, PR[f], rhof, gvx, gvy, rx, ry);
         const terms::Sym2 Lf = kgc ? terms::Sym2{CXX[f], CXY[f], CYY[f]} : terms::Sym2{};
         const double cgx = Lf.xx * gx + Lf.xy * gy, cgy = Lf.xy * gx + Lf.yy * gy;
-        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, muf, no_slip, rx, ry, r2, eta, cgx, cgy,
+        const double fcw = kgc ? 0.5 * (Lf.xx + Lf.yy) : 1.0;
+        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, fcw * muf, no_slip, rx, ry, r2, eta, cgx, cgy,
                                            VX[f] - GVX[a], VY[f] - GVY[a], gx, gy);
         double accx = acc.x, accy = acc.y;
         if (alpha_av > 0) {

@@ -78,9 +78,9 @@ std::string render_png_data(const PictureInput& in, const PictureOptions& opt);
 /// The view box render_png uses when opt.view_auto: the particles' bounding box plus a margin.
 std::array<double, 4> auto_view(const PictureInput& in);
 
-/// The view of the case's output.zoom for the simulation's current state: with a boom,
-/// [xmin, xmax] are offsets from the boom centre and [ymin, ymax] offsets from its design
-/// (rest) height; without a boom they are absolute coordinates. Empty if no zoom is set.
+/// The view of the case's output.zoom, [xmin, xmax, ymin, ymax] in metres (absolute
+/// coordinates, e.g. the stretch of the flume the boom travels and the water surface).
+/// Empty if no zoom is set.
 std::vector<double> zoom_view(const Simulation& sim);
 
 /// Assemble an animated PNG (APNG) from PNG files of equal size and colour type (as written

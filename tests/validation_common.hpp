@@ -1,0 +1,66 @@
+#pragma once
+// Helpers for the validation tests: run the boomsph command on a case, read its outputs.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "boomsph/output.hpp"
+
+namespace vt {
+
+inline std::string source(const std::string& rel) { return std::string(BOOMSPH_SOURCE_DIR) + "/" + rel; }
+
+inline std::string temp_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("boomsph-test-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+/// Run `boomsph <args>`; returns the exit status.
+inline int boomsph(const std::string& args) {
+  const std::string cmd = std::string(BOOMSPH_EXE) + " " + args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 255;
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+inline Csv read_csv(const std::string& path) {
+  Csv c;
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return c;
+  std::stringstream hs(line);
+  std::string f;
+  while (std::getline(hs, f, ',')) c.header.push_back(f);
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream ss(line);
+    while (std::getline(ss, f, ',')) r.push_back(f == "nan" ? std::nan("") : std::stod(f));
+    c.rows.push_back(r);
+  }
+  return c;
+}
+
+/// The snapshots of a run folder, in time order.
+inline std::vector<boomsph::Snapshot> snapshots(const std::string& dir) {
+  std::vector<boomsph::Snapshot> out;
+  for (const auto& [t, f] : boomsph::read_pvd(dir + "/snapshots.pvd")) out.push_back(boomsph::read_vtu(dir + "/" + f));
+  return out;
+}
+
+}  // namespace vt
