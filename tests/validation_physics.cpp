@@ -10,24 +10,26 @@ namespace {
 // Hydrostatic tank: water 1 m deep; after settling, pressure within 2% of rho g depth below the
 // top three particle layers (time-averaged over the last 0.5 s to remove the acoustic ringing).
 TEST(Validation, HydrostaticPressure) {
-  const double dx = 0.04;
+  const double dx = 0.02;  // the case's own resolution
   const std::string out = vt::temp_dir("hydrostatic");
   ASSERT_EQ(vt::boomsph("run " + vt::source("cases/validation/hydrostatic.toml") + " --out " + out +
-                        " --no-progress --set resolution.dx=0.04 --set time.end=2.0"),
+                        " --no-progress --set time.end=2.0"),
             0);
   const auto snaps = vt::snapshots(out);
   ASSERT_GE(snaps.size(), 10u);
   // depth bins of 0.1 m from the surface; average the particles' pressure in each bin
   const double g = 9.81, rho0 = 1000.0;
   std::vector<double> sum_p(10, 0), sum_ref(10, 0);
+  // the free surface: the case's elevation gauge `eta` (where the kernel sum falls to 0.5)
+  const auto csv = vt::read_csv(out + "/timeseries.csv");
+  const int ceta = csv.col("eta");
+  ASSERT_GE(ceta, 0);
+  ASSERT_EQ(csv.rows.size(), snaps.size());
   for (std::size_t k = snaps.size() - 6; k < snaps.size(); ++k) {
     const auto& s = snaps[k];
     const auto& kind = s.scalars.at("kind");
     const auto& p = s.scalars.at("p");
-    double eta = -1e9;
-    for (std::size_t i = 0; i < s.x.size(); ++i)
-      if (kind[i] == 0) eta = std::max(eta, s.y[i]);
-    eta += 0.5 * dx;  // the surface lies half a spacing above the top particles
+    const double eta = csv.rows[k][static_cast<std::size_t>(ceta)];
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (kind[i] != 0) continue;
       const double depth = eta - s.y[i];
@@ -42,7 +44,6 @@ TEST(Validation, HydrostaticPressure) {
     EXPECT_NEAR(sum_p[b] / sum_ref[b], 1.0, 0.02) << "depth bin " << b * 0.1 << "-" << (b + 1) * 0.1 << " m";
   }
   // the tank stays still: kinetic energy per unit mass below 1e-3 m^2/s^2 at the end
-  const auto csv = vt::read_csv(out + "/timeseries.csv");
   const double ke = csv.rows.back()[static_cast<std::size_t>(csv.col("kinetic_energy"))];
   EXPECT_LT(ke / (rho0 * 1.0 * 1.0), 1e-3);
   std::filesystem::remove_all(out);
@@ -186,4 +187,36 @@ TEST(Validation, DISABLED_DamBreakFront) {
   std::filesystem::remove_all(out);
 }
 
+}  // namespace
+
+namespace {
+// A boom at rest (speed 0) in still water settles at its design waterline within one dx, with
+// the fluid's vertical force balancing its weight within 2% (averaged over the last second).
+TEST(Validation, BoomAtRestFloatsAtItsWaterline) {
+  const double dx = 0.05;
+  const std::string out = vt::temp_dir("boomrest");
+  ASSERT_EQ(vt::boomsph("run " + vt::source("cases/validation/boom-rest.toml") + " --out " + out +
+                        " --no-progress --set resolution.dx=0.05 --set time.end=2.5 --set time.output_interval=0.02"),
+            0);
+  const auto csv = vt::read_csv(out + "/timeseries.csv");
+  const int ct = csv.col("t"), cy = csv.col("boom_y"), cf = csv.col("boom_fy");
+  ASSERT_GE(cy, 0);
+  std::ifstream sj(out + "/summary.json");
+  std::string s((std::istreambuf_iterator<char>(sj)), std::istreambuf_iterator<char>());
+  const auto k = s.find("\"boom_mass\":");
+  ASSERT_NE(k, std::string::npos);
+  const double mass = std::stod(s.substr(k + 12));
+  double fsum = 0;
+  int n = 0;
+  for (const auto& r : csv.rows) {
+    EXPECT_NEAR(r[static_cast<std::size_t>(cy)], 1.5, dx) << "t = " << r[static_cast<std::size_t>(ct)];
+    if (r[static_cast<std::size_t>(ct)] >= 1.5) {
+      fsum += r[static_cast<std::size_t>(cf)];
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 10);
+  EXPECT_NEAR(fsum / n / (mass * 9.81), 1.0, 0.02) << "buoyancy / weight";
+  std::filesystem::remove_all(out);
+}
 }  // namespace

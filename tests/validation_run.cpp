@@ -2,7 +2,10 @@
 // outputs readable and consistent.
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -94,6 +97,23 @@ TEST(Run, OutputsAreConsistent) {
   EXPECT_EQ(rows, 5);
   const auto s = boomsph::read_vtu(d + "/" + entries.back().second);
   for (const char* f : {"rho", "p", "velx", "vely", "phase", "mass", "id", "kind"}) EXPECT_TRUE(s.scalars.count(f)) << f;
+  // oil mass is conserved to round-off while the inlet creates oil
+  {
+    std::ifstream in(d + "/timeseries.csv");
+    std::string head, row;
+    std::getline(in, head);
+    int col = 0, k = 0;
+    for (std::size_t p = 0; p < head.size(); ++p)
+      if (head[p] == ',') ++k;
+      else if (head.compare(p, 14, "oil_mass_error") == 0) col = k;
+    ASSERT_GT(col, 0);
+    while (std::getline(in, row)) {
+      std::stringstream ss(row);
+      std::string f;
+      for (int i = 0; i <= col; ++i) std::getline(ss, f, ',');
+      EXPECT_LT(std::stod(f), 1e-12) << row;
+    }
+  }
   const std::string summary = slurp(d + "/summary.json");
   for (const char* k : {"\"particles\"", "\"fluid_particles\"", "\"steps\"", "\"simulated_time\"", "\"wall_seconds\"",
                         "\"particle_steps_per_second\"", "\"threads\"", "\"version\"", "\"case\"", "\"oil_released\"",
@@ -117,4 +137,62 @@ TEST(Run, MeasureInterpolatesSnapshots) {
   EXPECT_NEAR(p, 1000 * 9.81 * 0.5, 0.03 * 4905);
   EXPECT_NE(sh("measure " + d + " --points \"nonsense\""), 0);
   fs::remove_all(d);
+}
+
+TEST(Run, PaperCommandWritesItsTables) {
+  const std::string d = tmp("paper");
+  ASSERT_EQ(sh("paper --out " + d + " --only fig5-u03 --only fig6-plus30 --jobs 2 --set resolution.dx=0.25 "
+               "--set time.end=0.2 --set output.pictures=[]"), 0);
+  for (const char* f : {"paper.md", "paper.json", "index.html", "fig5-u03/summary.json", "fig6-plus30/report.html"})
+    EXPECT_TRUE(fs::exists(d + "/" + f)) << f;
+  const std::string md = slurp(d + "/paper.md");
+  EXPECT_NE(md.find("| 5 left | fig5-u03 | contained |"), std::string::npos) << md;
+  EXPECT_NE(md.find("fig6-plus30"), std::string::npos);
+  // a bad --set stops before anything runs
+  EXPECT_EQ(sh("paper --out " + d + "-bad --only fig5-u03 --set boom.speed=abc"), 2);
+  fs::remove_all(d);
+}
+
+TEST(Run, UnstableRunStopsWithExit3AndNamesTheParticle) {
+  const std::string d = tmp("unstable");
+  // a sound speed far too low for the dam break: the density leaves its band within a few steps
+  const std::string cmd = std::string(BOOMSPH_EXE) + " run " + src("cases/validation/dambreak.toml") + " --out " + d +
+                          " --no-progress --set physics.sound_speed=0.3 --set time.end=0.3 2> " + d + ".err";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 3);
+  const std::string err = slurp(d + ".err");
+  EXPECT_NE(err.find("step "), std::string::npos) << err;
+  EXPECT_NE(err.find("particle "), std::string::npos) << err;
+  EXPECT_NE(err.find("Likely cause"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(d + "/snapshots.pvd"));  // the last good outputs stay
+  fs::remove_all(d);
+  fs::remove(d + ".err");
+}
+
+TEST(Run, KilledRunResumesFromItsLastCheckpoint) {
+  const std::string whole = tmp("kwhole"), killed = tmp("killed");
+  const std::string args = kFlume + " --set output.checkpoint_interval=0.05";
+  ASSERT_EQ(sh("run " + src("cases/paper/fig5-u03.toml") + " --out " + whole + args), 0);
+  // start, wait for a checkpoint, then SIGKILL (no handler runs)
+  const std::string cmd = std::string(BOOMSPH_EXE) + " run " + src("cases/paper/fig5-u03.toml") + " --out " + killed +
+                          args + " > /dev/null 2>&1 & echo $!";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  long pid = 0;
+  ASSERT_EQ(std::fscanf(p, "%ld", &pid), 1);
+  ::pclose(p);
+  for (int i = 0; i < 600 && !fs::exists(killed + "/checkpoint.bin"); ++i) ::usleep(50000);
+  ::usleep(200000);
+  ::kill(static_cast<pid_t>(pid), SIGKILL);
+  for (int i = 0; i < 100 && ::kill(static_cast<pid_t>(pid), 0) == 0; ++i) ::usleep(50000);
+  ASSERT_TRUE(fs::exists(killed + "/checkpoint.bin"));
+  if (fs::exists(killed + "/summary.json")) GTEST_SKIP() << "the run finished before it was killed";
+  // no half-written file: every snapshot listed in the .pvd reads back
+  for (const auto& [t, f] : boomsph::read_pvd(killed + "/snapshots.pvd")) EXPECT_NO_THROW(boomsph::read_vtu(killed + "/" + f));
+  ASSERT_EQ(sh("resume " + killed + " --no-progress"), 0);
+  EXPECT_TRUE(last_snapshot(whole) == last_snapshot(killed));
+  EXPECT_EQ(slurp(whole + "/timeseries.csv"), slurp(killed + "/timeseries.csv"));
+  fs::remove_all(whole);
+  fs::remove_all(killed);
 }
