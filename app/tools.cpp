@@ -59,8 +59,12 @@ const std::vector<PaperRun>& paper_runs() {
 
 std::string self_exe() {
   std::error_code ec;
-  const auto p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("boomsph") : p.string();
+  std::string p = fs::read_symlink("/proc/self/exe", ec).string();
+  if (ec) return "boomsph";
+  const std::string deleted = " (deleted)";  // the binary was rebuilt while we run
+  if (p.size() > deleted.size() && p.compare(p.size() - deleted.size(), deleted.size(), deleted) == 0)
+    p.resize(p.size() - deleted.size());
+  return p;
 }
 
 int spawn(const std::vector<std::string>& args, const std::string& log) {
@@ -94,6 +98,7 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   std::vector<const PaperRun*> todo;
   for (const auto& r : paper_runs())
     if (only.empty() || std::find(only.begin(), only.end(), r.name) != only.end()) todo.push_back(&r);
+  const std::vector<const PaperRun*> requested = todo;
   // load each case first: a bad --set fails before anything runs
   for (const auto* r : todo) {
     try {
@@ -107,16 +112,60 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   std::map<std::string, int> status;
   std::size_t next = 0;
   fmt::print("boomsph paper: {} runs, {} at a time, {} thread(s) each, into {}\n", todo.size(), jobs, threads, out);
+  auto same_settings = [&](const std::string& dir) {
+    std::ifstream rj(dir + "/run.json");
+    if (!rj) return false;
+    try {
+      json j;
+      rj >> j;
+      return j.value("overrides", std::vector<std::string>{}) == sets;
+    } catch (const json::exception&) {
+      return false;
+    }
+  };
   auto launch = [&](const PaperRun* r) {
     const std::string dir = out + "/" + r->name;
-    std::vector<std::string> args = {self_exe(), "run", cases_dir + "/" + r->name + ".toml", "--out", dir,
-                                     "--threads", std::to_string(threads), "--no-progress"};
-    if (force) args.push_back("--force");
-    for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+    std::vector<std::string> args;
+    if (!force && fs::exists(dir + "/checkpoint.bin") && same_settings(dir)) {
+      // a stopped run with the same settings: continue it from its checkpoint
+      args = {self_exe(), "resume", dir, "--threads", std::to_string(threads), "--no-progress"};
+      fmt::print("  {}: resuming from its checkpoint\n", r->name);
+    } else {
+      args = {self_exe(), "run", cases_dir + "/" + r->name + ".toml", "--out", dir,
+              "--threads", std::to_string(threads), "--no-progress"};
+      if (force) args.push_back("--force");
+      for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+    }
     fs::create_directories(dir);
     const int pid = spawn(args, out + "/" + r->name + ".log");
     running[pid] = r;
   };
+  // a run that already finished with the same settings is kept (unless --force)
+  auto finished = [&](const PaperRun* r) {
+    if (force) return false;
+    std::ifstream sj(out + "/" + r->name + "/summary.json"), rj(out + "/" + r->name + "/run.json");
+    if (!sj || !rj) return false;
+    try {
+      json s, j;
+      sj >> s;
+      rj >> j;
+      return s.value("status", "") == "finished" && j.value("overrides", std::vector<std::string>{}) == sets;
+    } catch (const json::exception&) {
+      return false;
+    }
+  };
+  {
+    std::vector<const PaperRun*> left;
+    for (const auto* r : todo) {
+      if (finished(r)) {
+        status[r->name] = 0;
+        fmt::print("  {} already finished with these settings: kept\n", r->name);
+      } else {
+        left.push_back(r);
+      }
+    }
+    todo.swap(left);
+  }
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < jobs) launch(todo[next++]);
     int st = 0;
@@ -135,7 +184,7 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   md += "| figure | run | paper | boomsph | escaped fraction | failure modes | agrees | wall time (s) |\n";
   md += "|---|---|---|---|---|---|---|---|\n";
   std::vector<PaperRunInfo> infos;
-  for (const auto* r : todo) {
+  for (const auto* r : requested) {
     json j;
     j["name"] = r->name;
     j["figure"] = std::string("Figure ") + r->figure + " " + r->side;
@@ -287,7 +336,8 @@ void add_tool_subcommands(CLI::App& app, int& threads) {
   g_paper->add_option("--jobs", o.paper_jobs, "Runs at once (default: one per core)");
   g_paper->add_option("--only", o.paper_only, "Run only these (e.g. fig5-u07)");
   g_paper->add_option("--cases", o.paper_cases, "Folder holding the paper's case files");
-  g_paper->add_flag("--force", o.paper_force, "Overwrite earlier runs in the folder");
+  g_paper->add_flag("--force", o.paper_force,
+                    "Run every case afresh (default: keep runs that finished with the same settings, resume stopped ones)");
   g_bench = app.add_subcommand("bench", "Time a case for S steps after a warm-up; writes bench.json");
   g_bench->add_option("case", o.bench_case, "Case file")->required();
   g_bench->add_option("--steps", o.bench_steps, "Timed steps")->check(CLI::Range(1L, 100000000L));

@@ -87,10 +87,17 @@ void OilTracker::update(const Simulation& sim) {
     }
     mode_volume_[static_cast<std::size_t>(m)] += vol;
     if (t_contact_ >= 0 && t > t_contact_ + transient_) escaped_late_ += vol;
+    else escaped_early_ += vol;
   }
+  // The run fails when the escaped fraction passes the threshold, the initial transient being
+  // forgiven at most the threshold itself ("a little oil escapes at first"): what escaped in the
+  // transient counts beyond that.
   if (failure_time_ < 0) {
     const OilAccount a = account(sim);
-    if (a.released > 0 && escaped_late_ / a.released > threshold_) failure_time_ = t;
+    if (a.released > 0) {
+      const double early = escaped_early_ / a.released, late = escaped_late_ / a.released;
+      if (early + late - std::min(early, threshold_) > threshold_) failure_time_ = t;
+    }
   }
 }
 

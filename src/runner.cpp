@@ -45,7 +45,7 @@ struct RunState {
 };
 
 // ---------- checkpoint ----------
-constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '1'};
+constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '2'};
 
 struct Writer {
   std::string buf;
@@ -117,7 +117,7 @@ void write_checkpoint(const std::string& dir, const Simulation& sim, const OilTr
   w.vec(pm);
   w.vec(oil.crossed);
   for (double v : oil.mode_volume_) w.pod(v);
-  w.pod(oil.escaped_late_), w.pod(oil.t_contact_), w.pod(oil.failure_time_);
+  w.pod(oil.escaped_late_), w.pod(oil.t_contact_), w.pod(oil.failure_time_), w.pod(oil.escaped_early_);
   w.pod(st.next_output);
   w.pod(st.output_index);
   w.pod<std::uint64_t>(st.pvd.size());
@@ -167,6 +167,7 @@ void read_checkpoint(const std::string& dir, Simulation& sim, OilTracker& oil, R
   oil.crossed = r.vec<std::uint8_t>();
   for (double& v : oil.mode_volume_) v = r.pod<double>();
   oil.escaped_late_ = r.pod<double>(), oil.t_contact_ = r.pod<double>(), oil.failure_time_ = r.pod<double>();
+  oil.escaped_early_ = r.pod<double>();
   st.next_output = r.pod<double>();
   st.output_index = r.pod<long>();
   const auto np = r.pod<std::uint64_t>();
@@ -304,6 +305,7 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
     j["oil_escaped"] = a.escaped;
     j["oil_escaped_fraction"] = a.escaped_fraction;
     j["oil_escaped_after_transient"] = oil.escaped_after_transient();
+    j["oil_escaped_in_transient"] = oil.escaped_early();
     j["oil_mass_error"] = a.mass_error;
     j["failed"] = oil.failed();
     j["failure_mode"] = oil.modes();

@@ -148,6 +148,11 @@ TEST(Run, PaperCommandWritesItsTables) {
   const std::string md = slurp(d + "/paper.md");
   EXPECT_NE(md.find("| 5 left | fig5-u03 | contained |"), std::string::npos) << md;
   EXPECT_NE(md.find("fig6-plus30"), std::string::npos);
+  // run again with the same settings: the finished runs are kept, not run again
+  const auto before = fs::last_write_time(d + "/fig5-u03/summary.json");
+  ASSERT_EQ(sh("paper --out " + d + " --only fig5-u03 --jobs 1 --set resolution.dx=0.25 --set time.end=0.2 "
+               "--set output.pictures=[]"), 0);
+  EXPECT_EQ(fs::last_write_time(d + "/fig5-u03/summary.json"), before);
   // a bad --set stops before anything runs
   EXPECT_EQ(sh("paper --out " + d + "-bad --only fig5-u03 --set boom.speed=abc"), 2);
   fs::remove_all(d);

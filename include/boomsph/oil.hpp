@@ -35,6 +35,7 @@ public:
   const std::array<double, kFailureModes>& mode_volume() const { return mode_volume_; }
   double t_contact() const { return t_contact_; }
   double failure_time() const { return failure_time_; }
+  double escaped_early() const { return escaped_early_; }
   /// Modes that account for at least 10% of the classified escaped oil, largest first.
   std::vector<std::string> modes() const;
   bool failed() const { return failure_time_ >= 0; }
@@ -43,6 +44,7 @@ public:
   std::vector<std::uint8_t> crossed;  // by particle id
   std::array<double, kFailureModes> mode_volume_{};
   double escaped_late_ = 0, t_contact_ = -1, failure_time_ = -1;
+  double escaped_early_ = 0;  // crossed before the end of the initial transient
 
 private:
   bool active_ = false;

@@ -71,6 +71,8 @@ public:
   long next_id() const { return next_id_; }
   double inlet_row_y() const { return inlet_row_y_; }
 
+  /// Sort particles by cell and rebuild the cell list (throws InstabilityError if one left the domain).
+  void neighbour_search();
   /// Pass 1: drho, kernel sums and velocity gradients at the current state.
   void density_rates();
   /// Pressure carried by wall and body particles (extrapolated wall pressure).
@@ -82,7 +84,6 @@ private:
   void setup_particles();
   void setup_bodies();
   void hydrostatic_init();
-  void neighbour_search();
   void shepard_filter();
   void free_surface_rule();
   void update_pressure();
