@@ -286,8 +286,6 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
   j["steps"] = sim.steps();
   j["simulated_time"] = sim.time();
   j["wall_seconds"] = wall;
-  const long steps_here = sim.steps() - st.steps_before;
-  (void)steps_here;
   j["particle_steps_per_second"] = wall > 0 ? static_cast<double>(sim.fluid_count()) * static_cast<double>(sim.steps()) / wall : 0.0;
   j["threads"] = threads;
   j["dx"] = c.dx;

@@ -417,7 +417,6 @@ void Simulation::setup_particles() {
     b.xc = bd.x0;
     b.yc = yc;
     b.y_design = yc;
-    b.particles = P_.size() - start;
     double vol = 0, lymin = 1e300, lxmax = -1e300;
     for (std::size_t i = start; i < P_.size(); ++i) {
       const double frac = std::clamp((0.0 - (P_.ly[i] - 0.5 * dx)) / dx, 0.0, 1.0);
@@ -431,7 +430,7 @@ void Simulation::setup_particles() {
     b.y_skirt_local = lymin - 0.5 * dx;
     double I = 0;
     for (std::size_t i = start; i < P_.size(); ++i) I += (P_.lx[i] * P_.lx[i] + P_.ly[i] * P_.ly[i]);
-    b.inertia = I * b.mass / static_cast<double>(b.particles);
+    b.inertia = I * b.mass / static_cast<double>(P_.size() - start);
     bodies_.push_back(b);
     // the boom must sit inside the flume
     for (std::size_t i = start; i < P_.size(); ++i)
@@ -440,9 +439,7 @@ void Simulation::setup_particles() {
                                     "({:.3f}, {:.3f})); move boom.x0 or shorten the skirt", case_.file,
                                     P_.y[i] < 0 ? "boom.skirt_length" : "boom.x0", P_.x[i], P_.y[i]));
   }
-  for (auto& b : bodies_) {
-    b.particles = 0;
-  }
+  for (auto& b : bodies_) b.particles = 0;
   for (std::size_t i = 0; i < P_.size(); ++i)
     if (P_.body[i] >= 0) ++bodies_[static_cast<std::size_t>(P_.body[i])].particles;
 
