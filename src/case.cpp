@@ -368,6 +368,10 @@ Case build(const toml::table& root, const std::string& file) {
       else if (wp == "mirror") c.wall_pressure = Case::WallPressure::Mirror;
       else if (wp == "mirror_hydrostatic") c.wall_pressure = Case::WallPressure::MirrorHydrostatic;
       else s.fail("wall_pressure", "must be \"extrapolated\", \"mirror\" or \"mirror_hydrostatic\"");
+      const std::string pf = s.str("pressure_form", "paper");
+      if (pf == "paper") c.pressure_form = Case::PressureForm::Paper;
+      else if (pf == "colagrossi") c.pressure_form = Case::PressureForm::Colagrossi;
+      else s.fail("pressure_form", "must be \"paper\" or \"colagrossi\"");
     }
     c.hydrostatic_init = s.boolean("hydrostatic_init", true);
     c.kernel_correction = s.boolean("kernel_correction", true);

@@ -41,6 +41,21 @@ long CellGrid::cell_index(double x, double y) const {
   return static_cast<long>(cy) * ncx + cx;
 }
 
+bool CellGrid::index_sorted(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  const std::size_t nc = static_cast<std::size_t>(ncx) * ncy;
+  cell_of.resize(n);
+  std::fill(cell_start.begin(), cell_start.end(), 0u);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long c = cell_index(x[i], y[i]);
+    if (c < 0 || (i > 0 && static_cast<std::uint32_t>(c) < cell_of[i - 1])) return false;
+    cell_of[i] = static_cast<std::uint32_t>(c);
+    ++cell_start[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < nc; ++c) cell_start[c + 1] += cell_start[c];
+  return true;
+}
+
 int CellGrid::neighbour_columns(int cx, int out[3]) const {
   int n = 0;
   if (periodic_x) {

@@ -45,7 +45,7 @@ struct RunState {
 };
 
 // ---------- checkpoint ----------
-constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '2'};
+constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '3'};
 
 struct Writer {
   std::string buf;

@@ -217,9 +217,11 @@ Simulation::Simulation(const Case& c) : case_(c) {
                                     P_.y[i], dmin[0], dmax[0], dmin[1], dmax[1]));
   }
   try {
-    // cells a little larger than the support: the list built at the half step stays valid
-    // for the force pass (no particle moves more than cfl*h/2 in half a step)
-    grid_.init(dmin[0], dmin[1], dmax[0], dmax[1], K_.support() * (1.0 + 0.5 * case_.cfl), case_.periodic_x);
+    // cells (and the neighbour-list radius) the support plus a skin: the list stays valid over
+    // several steps (Simulation::update_neighbours), and at least for the rest of a step after
+    // a rebuild at the half step (no particle moves more than cfl*h/2 in half a step)
+    grid_.init(dmin[0], dmin[1], dmax[0], dmax[1], K_.support() * (1.0 + std::max(0.2, 0.5 * case_.cfl)),
+               case_.periodic_x);
   } catch (const std::invalid_argument& e) {
     throw CaseError(fmt::format("{}: key 'domain': {}", case_.file, e.what()));
   }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "boomsph/error.hpp"
 #include "boomsph/physics.hpp"
@@ -26,7 +27,9 @@ std::size_t Simulation::fluid_count() const {
 
 std::size_t Simulation::bytes() const {
   return P_.bytes() + grid_.cell_start.capacity() * 4 + grid_.cell_of.capacity() * 4 + order_.capacity() * 4 +
-         (gxx_.capacity() + gxy_.capacity() + gyx_.capacity() + gyy_.capacity()) * 8;
+         (gxx_.capacity() + gxy_.capacity() + gyx_.capacity() + gyy_.capacity()) * 8 + nlist_.bytes() +
+         (scratch_.vol.capacity() + scratch_.qxx.capacity() + scratch_.qxy.capacity() + scratch_.qyy.capacity() +
+          scratch_.tr.capacity()) * 8;
 }
 
 void Simulation::update_pressure() {
@@ -56,35 +59,76 @@ void Simulation::neighbour_search() {
             ? "a splash or a leak through a wall; enlarge [domain] or add wall layers"
             : "the run blew up (NaN); lower time.cfl or raise physics.sound_speed"));
   }
+  P_.xref = P_.x;
+  P_.yref = P_.y;
+  // the list radius is the cell size: the kernel support plus the skin
+  nlist_.build(grid_, P_, P_.xref.data(), P_.yref.data(), grid_.cell);
   times_.neighbour += omp_get_wtime() - t0;
 }
 
-// Both interaction loops are in gather form: every particle sums over its own neighbours, so
-// no two threads write the same memory and the result does not depend on the thread count.
+// Verlet skin: the list (radius support + skin) still holds every pair closer than the
+// support while no particle has moved more than skin/2 since it was built. The test looks
+// ahead to the end of the step (the second half drift moves a particle by hdt |v| again).
+void Simulation::update_neighbours(double hdt) {
+  const std::size_t n = P_.size();
+  bool rebuild = nlist_.size() != n || grid_.cell_of.size() != n;
+  if (!rebuild) {
+    double dmax = 0;
+#pragma omp parallel for schedule(static) reduction(max : dmax)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ex = P_.x[i] - P_.xref[i], ey = P_.y[i] - P_.yref[i];
+      const double d = std::sqrt(ex * ex + ey * ey) + hdt * std::sqrt(P_.vx[i] * P_.vx[i] + P_.vy[i] * P_.vy[i]);
+      dmax = std::max(dmax, d);
+    }
+    rebuild = !(2.0 * dmax < 0.95 * (grid_.cell - K_.support()));
+  }
+  if (rebuild) {
+    neighbour_search();
+    ++list_builds_;
+  }
+}
+
+// The interaction loops are in gather form over the neighbour list: every particle sums over
+// its own neighbours, so no two threads write the same memory and the result does not depend
+// on the thread count. Per-particle quantities that every pair would recompute (volume m/rho,
+// p/rho^2 times the correction matrix) are computed once before each loop.
+
+// Call f with std::integral_constant<KernelType, t>: one instantiation of a pass per kernel.
+template <class F>
+static auto with_kernel(KernelType t, F&& f) {
+  switch (t) {
+    case KernelType::CubicSpline: return f(std::integral_constant<KernelType, KernelType::CubicSpline>{});
+    case KernelType::Wendland: return f(std::integral_constant<KernelType, KernelType::Wendland>{});
+    case KernelType::NewCubic: break;
+  }
+  return f(std::integral_constant<KernelType, KernelType::NewCubic>{});
+}
 
 struct PassData {
   const Case& cs;
   const CellGrid& grid;
+  const NeighbourList& nl;
   Particles& P;
   const std::vector<double>& mu;
   const std::vector<double>& nu;
+  const Scratch& s;
   double c0, h;
 };
 
-// Pass 1: continuity (12) with delta-SPH, kernel sum (19), velocity gradient for (8).
-template <KernelType KT>
+// Pass 1: continuity (12) with delta-SPH, kernel sum (19), correction matrix, velocity gradient for (8).
+// The inner loops are written branch-free over the neighbour list so that they vectorise
+// (omp simd); the summation order is fixed by the list, not by the thread count.
+template <KernelType KT, bool KGC, bool SPS>
 static long density_pass(const PassData& d, std::vector<double>& gxx, std::vector<double>& gxy,
                          std::vector<double>& gyx, std::vector<double>& gyy) {
   const Kernel Kc(KT, d.h);
   const CellGrid& grid = d.grid;
+  const NeighbourList& nl = d.nl;
   Particles& P = d.P;
   const std::size_t n = P.size();
   const double sup2 = Kc.support() * Kc.support();
   const double h = d.h, eta = 0.01 * h * h;
-  const bool sps = d.cs.smagorinsky_cs > 0;
-  const bool kgc = d.cs.kernel_correction;
-  const double delta = d.cs.delta_sph;
-  const double c0 = d.c0;
+  const double dcoef = 2.0 * d.cs.delta_sph * h * d.c0;
   const double w0 = Kc.W(0.0);
   const double* X = P.x.data();
   const double* Y = P.y.data();
@@ -92,6 +136,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
   const double* VY = P.vy.data();
   const double* RHO = P.rho.data();
   const double* M = P.mass.data();
+  const double* VOL = d.s.vol.data();
   const std::uint8_t* KIND = P.kind.data();
   const std::int16_t* PH = P.phase.data();
   long pairs = 0;
@@ -103,50 +148,83 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
     }
     const double xa = X[a], ya = Y[a], vxa = VX[a], vya = VY[a], rhoa = RHO[a];
     const int pha = PH[a];
-    double drho = 0, ws = w0 * M[a] / rhoa;
+    double drho_same = 0, drho_other = 0, diff = 0, ws = 0;
     double dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
     double mxx = 0, mxy = 0, myy = 0;
-    for_each_candidate(grid, grid.cell_of[a], [&](std::uint32_t b) {
-      if (b == a) return;
+    long cnt = 0;
+    const std::uint32_t* const jb = nl.begin(a);
+    const long nf = nl.split(a) - jb, nall = nl.end(a) - jb;
+    // fluid neighbours: (12) with m_b for the same phase and rho_a V_b for the other
+    // (terms::continuity); delta-SPH within the phase (terms::density_diffusion)
+// (scalar loop: gathers make the vector form slower here)
+    for (long k = 0; k < nf; ++k) {
+      const std::uint32_t b = jb[k];
       const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
       const double r2 = rx * rx + ry * ry;
-      if (r2 >= sup2) return;
-      ++pairs;
-      const double r = std::sqrt(r2);
-      const double dw = Kc.dWdr(r) / r;
-      const double gx = dw * rx, gy = dw * ry;
-      const double uabx = vxa - VX[b], uaby = vya - VY[b];
-      const double mb = M[b], rhob = RHO[b], Vb = mb / rhob;
-      if (KIND[b] == kFluid) {
+      if (r2 < sup2) {
+        const double r = std::sqrt(r2);
+        const double dw = Kc.F(r);
+        const double gx = dw * rx, gy = dw * ry;
+        const double uabx = vxa - VX[b], uaby = vya - VY[b];
+        const double ug = uabx * gx + uaby * gy;
+        const double Vb = VOL[b];
         const bool same = pha == PH[b];
-        drho += terms::continuity(same, rhoa, mb, rhob, uabx, uaby, gx, gy);
-        if (delta > 0 && same) drho += terms::density_diffusion(delta, h, c0, rhoa, rhob, Vb, rx, ry, r2, eta, gx, gy);
-      } else {
-        // walls count as "other phase" neighbours carrying the wall's velocity
-        drho += terms::continuity(false, rhoa, mb, rhob, uabx, uaby, gx, gy);
+        drho_same += same ? M[b] * ug : 0.0;
+        drho_other += same ? 0.0 : Vb * ug;
+        diff += same ? (rhoa - RHO[b]) * (rx * gx + ry * gy) / (r2 + eta) * Vb : 0.0;
+        ws += Kc.W(r) * Vb;
+        if constexpr (KGC) {
+          mxx -= Vb * rx * gx;
+          mxy -= Vb * rx * gy;
+          myy -= Vb * ry * gy;
+        }
+        if constexpr (SPS) {
+          dudx -= Vb * uabx * gx;
+          dudy -= Vb * uabx * gy;
+          dvdx -= Vb * uaby * gx;
+          dvdy -= Vb * uaby * gy;
+        }
+        ++cnt;
       }
-      ws += Kc.W(r) * Vb;
-      if (kgc) {
-        mxx -= Vb * rx * gx;
-        mxy -= Vb * rx * gy;
-        myy -= Vb * ry * gy;
+    }
+    // wall and body neighbours count as "other phase" neighbours carrying the wall's velocity
+// (scalar)
+    for (long k = nf; k < nall; ++k) {
+      const std::uint32_t b = jb[k];
+      const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
+      const double r2 = rx * rx + ry * ry;
+      if (r2 < sup2) {
+        const double r = std::sqrt(r2);
+        const double dw = Kc.F(r);
+        const double gx = dw * rx, gy = dw * ry;
+        const double uabx = vxa - VX[b], uaby = vya - VY[b];
+        const double Vb = VOL[b];
+        drho_other += Vb * (uabx * gx + uaby * gy);
+        ws += Kc.W(r) * Vb;
+        if constexpr (KGC) {
+          mxx -= Vb * rx * gx;
+          mxy -= Vb * rx * gy;
+          myy -= Vb * ry * gy;
+        }
+        if constexpr (SPS) {
+          dudx -= Vb * uabx * gx;
+          dudy -= Vb * uabx * gy;
+          dvdx -= Vb * uaby * gx;
+          dvdy -= Vb * uaby * gy;
+        }
+        ++cnt;
       }
-      if (sps) {
-        dudx -= Vb * uabx * gx;
-        dudy -= Vb * uabx * gy;
-        dvdx -= Vb * uaby * gx;
-        dvdy -= Vb * uaby * gy;
-      }
-    });
-    P.drho[a] = drho;
-    P.wsum[a] = ws;
-    if (kgc) {
+    }
+    pairs += cnt;
+    P.drho[a] = drho_same + rhoa * drho_other + dcoef * diff;
+    P.wsum[a] = ws + w0 * VOL[a];
+    if constexpr (KGC) {
       const auto L = terms::correction_matrix(mxx, mxy, myy);
       P.cxx[a] = L.xx;
       P.cxy[a] = L.xy;
       P.cyy[a] = L.yy;
     }
-    if (sps) {
+    if constexpr (SPS) {
       gxx[a] = dudx;
       gxy[a] = dudy;
       gyx[a] = dvdx;
@@ -156,21 +234,22 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
   return pairs;
 }
 
+
 // Pass 2: momentum (13)-(15), wall force (20), porous drag (24), and the reaction (21) on
 // body particles (and on fixed walls when asked).
-template <KernelType KT>
+template <KernelType KT, bool LAM, bool SPS, bool AV>
 static void force_pass(const PassData& d, bool wall_reactions) {
   const Kernel Kc(KT, d.h);
   const Case& cs = d.cs;
   const CellGrid& grid = d.grid;
+  const NeighbourList& nl = d.nl;
   Particles& P = d.P;
+  const Scratch& S = d.s;
   const std::vector<double>& mu = d.mu;
   const std::size_t n = P.size();
   const double sup2 = Kc.support() * Kc.support();
   const double h = d.h, eta = 0.01 * h * h, c0 = d.c0;
   const double cp = cs.interface_cp;
-  const bool laminar = cs.laminar_viscosity;
-  const bool sps = cs.smagorinsky_cs > 0;
   const bool no_slip = cs.wall_no_slip;
   const double alpha_av = cs.artificial_viscosity;
   const double gxg = cs.gravity[0] + cs.body_force[0], gyg = cs.gravity[1] + cs.body_force[1];
@@ -196,74 +275,95 @@ static void force_pass(const PassData& d, bool wall_reactions) {
   const double* CXX = P.cxx.data();
   const double* CXY = P.cxy.data();
   const double* CYY = P.cyy.data();
+  const double* VOL = S.vol.data();
+  const double* QXX = S.qxx.data();
+  const double* QXY = S.qxy.data();
+  const double* QYY = S.qyy.data();
+  const double* TR = S.tr.data();
+  const bool colagrossi = cs.pressure_form == Case::PressureForm::Colagrossi;
+  const double* WB = colagrossi ? VOL : M;  // pair weight of the pressure term
   const bool kgc = cs.kernel_correction;
   const std::uint8_t* KIND = P.kind.data();
   const std::int16_t* PH = P.phase.data();
 
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < n; ++a) {
-    const std::uint32_t cell = grid.cell_of[a];
     const double xa = X[a], ya = Y[a], vxa = VX[a], vya = VY[a];
     if (KIND[a] == kFluid) {
       const int pha = PH[a];
       const double rhoa = RHO[a], pa = PR[a], mua = mu[static_cast<std::size_t>(pha)];
-      const double rxxa = RXX[a], rxya = RXY[a], ryya = RYY[a];
+      const double inv_rhoa = 1.0 / rhoa;
+      const double pscale = colagrossi ? inv_rhoa : 1.0;
+      const double rxxa = RXX[a] * inv_rhoa, rxya = RXY[a] * inv_rhoa, ryya = RYY[a] * inv_rhoa;
       // the wall's viscous stress carries the eddy viscosity too (Smagorinsky wall friction)
       const double mua_wall = mua + rhoa * NUT[a];
       const terms::Sym2 La = kgc ? terms::Sym2{CXX[a], CXY[a], CYY[a]} : terms::Sym2{};
-      double ax = gxg, ay = gyg;
-      for_each_candidate(grid, cell, [&](std::uint32_t b) {
-        if (b == a) return;
+      const double qxxa = QXX[a], qxya = QXY[a], qyya = QYY[a], tra = TR[a];
+      double ax = 0, ay = 0, apx = 0, apy = 0;
+      const std::uint32_t* const jb = nl.begin(a);
+      const std::uint32_t* const js = nl.split(a);
+      const std::uint32_t* const je = nl.end(a);
+      for (const std::uint32_t* j = jb; j != js; ++j) {
+        const std::uint32_t b = *j;
         const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
         const double r2 = rx * rx + ry * ry;
-        if (r2 >= sup2) return;
+        if (r2 >= sup2) continue;
         const double r = std::sqrt(r2);
-        const double dw = Kc.dWdr(r) / r;
+        const double dw = Kc.F(r);
         const double gx = dw * rx, gy = dw * ry;
         const double uabx = vxa - VX[b], uaby = vya - VY[b];
-        if (KIND[b] == kFluid) {
-          const int phb = PH[b];
-          const bool same = pha == phb;
-          const double mb = M[b], rhob = RHO[b];
-          const auto fp = kgc ? terms::pressure_corrected(terms::interface_coefficient(same, cp), mb, pa, rhoa, La, PR[b],
-                                                          rhob, terms::Sym2{CXX[b], CXY[b], CYY[b]}, gx, gy)
-                              : terms::pressure(terms::interface_coefficient(same, cp), mb, pa, rhoa, PR[b], rhob, gx, gy);
-          ax += fp.x;
-          ay += fp.y;
-          if (laminar) {
-            const auto fv = terms::laminar(mb, mua, mu[static_cast<std::size_t>(phb)], rhoa, rhob, rx, ry, r2, eta, gx,
-                                           gy, uabx, uaby);
-            // with the kernel correction the Laplacian is normalised the same way (symmetric in a, b)
-            const double fc = kgc ? 0.25 * (La.xx + La.yy + CXX[b] + CYY[b]) : 1.0;
-            ax += fc * fv.x;
-            ay += fc * fv.y;
-          }
-          if (sps) {
-            const auto fr = terms::reynolds_stress(mb, rhoa, rxxa, rxya, ryya, rhob, RXX[b], RXY[b], RYY[b], gx, gy);
-            ax += fr.x;
-            ay += fr.y;
-          }
-          if (alpha_av > 0) {
-            const auto fa = terms::artificial_viscosity(alpha_av, c0, h, mb, rhoa, rhob, rx, ry, r2, eta, uabx, uaby, gx, gy);
-            ax += fa.x;
-            ay += fa.y;
-          }
-        } else {
-          const double Vb = M[b] / RHO[b];
-          const double pw = extrapolated ? PR[b] : terms::wall_pressure(hydro_wall, pa, rhoa, gvx, gvy, rx, ry);
-          const double cgx = La.xx * gx + La.xy * gy, cgy = La.xy * gx + La.yy * gy;
-          const double fcw = kgc ? 0.5 * (La.xx + La.yy) : 1.0;
-          const auto fw = terms::wall_force(Vb, rhoa, pa, pw, fcw * mua_wall, no_slip, rx, ry, r2, eta, cgx, cgy,
-                                            vxa - GVX[b], vya - GVY[b], gx, gy);
-          ax += fw.x;
-          ay += fw.y;
-          if (alpha_av > 0) {
-            const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhoa * Vb, rhoa, rhoa, rx, ry, r2, eta, uabx, uaby, gx, gy);
-            ax += fa.x;
-            ay += fa.y;
-          }
+        const int phb = PH[b];
+        const double mb = M[b];
+        // minus (13) (terms::pressure_corrected): Q = p/rho^2 L and weight m_b, or, in
+        // Colagrossi's form (terms::pressure_colagrossi), Q = p L and weight V_b (times 1/rho_a below)
+        const double fab = -(1.0 + terms::interface_coefficient(pha == phb, cp)) * WB[b];
+        const double sxx = qxxa + QXX[b], sxy = qxya + QXY[b], syy = qyya + QYY[b];
+        apx += fab * (sxx * gx + sxy * gy);
+        apy += fab * (sxy * gx + syy * gy);
+        if constexpr (LAM) {
+          // (14) (terms::laminar), normalised by the mean trace of the correction matrices
+          const double fv = 0.5 * (tra + TR[b]) * VOL[b] * (mua + mu[static_cast<std::size_t>(phb)]) *
+                            (rx * gx + ry * gy) * inv_rhoa / (r2 + eta);
+          ax += fv * uabx;
+          ay += fv * uaby;
         }
-      });
+        if constexpr (SPS) {
+          // minus (15) (terms::reynolds_stress): m_b R_b / rho_b = V_b R_b
+          const double Vb = VOL[b];
+          const double txx = mb * rxxa + Vb * RXX[b], txy = mb * rxya + Vb * RXY[b], tyy = mb * ryya + Vb * RYY[b];
+          ax -= txx * gx + txy * gy;
+          ay -= txy * gx + tyy * gy;
+        }
+        if constexpr (AV) {
+          const auto fa = terms::artificial_viscosity(alpha_av, c0, h, mb, rhoa, RHO[b], rx, ry, r2, eta, uabx, uaby, gx, gy);
+          ax += fa.x;
+          ay += fa.y;
+        }
+      }
+      for (const std::uint32_t* j = js; j != je; ++j) {
+        const std::uint32_t b = *j;
+        const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
+        const double r2 = rx * rx + ry * ry;
+        if (r2 >= sup2) continue;
+        const double r = std::sqrt(r2);
+        const double dw = Kc.F(r);
+        const double gx = dw * rx, gy = dw * ry;
+        const double Vb = VOL[b];
+        const double pw = extrapolated ? PR[b] : terms::wall_pressure(hydro_wall, pa, rhoa, gvx, gvy, rx, ry);
+        const double cgx = La.xx * gx + La.xy * gy, cgy = La.xy * gx + La.yy * gy;
+        const auto fw = terms::wall_force(Vb, rhoa, pa, pw, tra * mua_wall, no_slip, rx, ry, r2, eta, cgx, cgy,
+                                          vxa - GVX[b], vya - GVY[b], gx, gy);
+        ax += fw.x;
+        ay += fw.y;
+        if constexpr (AV) {
+          const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhoa * Vb, rhoa, rhoa, rx, ry, r2, eta,
+                                                      vxa - VX[b], vya - VY[b], gx, gy);
+          ax += fa.x;
+          ay += fa.y;
+        }
+      }
+      ax += pscale * apx + gxg;
+      ay += pscale * apy + gyg;
       if (absorber && xa >= ab0 && xa <= ab1) {
         const auto fd = terms::porous_drag(d.nu[static_cast<std::size_t>(pha)], cs.absorber.n_w, cs.absorber.Kp,
                                            cs.absorber.Cf, vxa, vya);
@@ -276,26 +376,25 @@ static void force_pass(const PassData& d, bool wall_reactions) {
       P.fy[a] = 0;
     } else if (KIND[a] == kBody || wall_reactions) {
       // reaction (21) on this solid particle: minus m_f times the acceleration (20) it gives fluid f
-      const double Va = M[a] / RHO[a];
+      const double Va = VOL[a];
       double fx = 0, fy = 0;
-      for_each_candidate(grid, cell, [&](std::uint32_t f) {
-        if (KIND[f] != kFluid) return;
+      for (const std::uint32_t* j = nl.begin(a); j != nl.end(a); ++j) {
+        const std::uint32_t f = *j;
         const double rx = grid.dx_image(X[f] - xa), ry = Y[f] - ya;
         const double r2 = rx * rx + ry * ry;
-        if (r2 >= sup2) return;
+        if (r2 >= sup2) continue;
         const double r = std::sqrt(r2);
-        const double dw = Kc.dWdr(r) / r;
+        const double dw = Kc.F(r);
         const double gx = dw * rx, gy = dw * ry;
         const double rhof = RHO[f];
         const double muf = mu[static_cast<std::size_t>(PH[f])] + rhof * NUT[f];
         const double pw = extrapolated ? PR[a] : terms::wall_pressure(hydro_wall, PR[f], rhof, gvx, gvy, rx, ry);
         const terms::Sym2 Lf = kgc ? terms::Sym2{CXX[f], CXY[f], CYY[f]} : terms::Sym2{};
         const double cgx = Lf.xx * gx + Lf.xy * gy, cgy = Lf.xy * gx + Lf.yy * gy;
-        const double fcw = kgc ? 0.5 * (Lf.xx + Lf.yy) : 1.0;
-        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, fcw * muf, no_slip, rx, ry, r2, eta, cgx, cgy,
+        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, TR[f] * muf, no_slip, rx, ry, r2, eta, cgx, cgy,
                                            VX[f] - GVX[a], VY[f] - GVY[a], gx, gy);
         double accx = acc.x, accy = acc.y;
-        if (alpha_av > 0) {
+        if constexpr (AV) {
           const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhof * Va, rhof, rhof, rx, ry, r2, eta,
                                                       VX[f] - vxa, VY[f] - vya, gx, gy);
           accx += fa.x;
@@ -303,7 +402,7 @@ static void force_pass(const PassData& d, bool wall_reactions) {
         }
         fx -= M[f] * accx;
         fy -= M[f] * accy;
-      });
+      }
       P.fx[a] = fx;
       P.fy[a] = fy;
       P.ax[a] = 0;
@@ -317,12 +416,26 @@ static void force_pass(const PassData& d, bool wall_reactions) {
   }
 }
 
+template <KernelType KT>
+// One loop per combination of the optional pair terms, chosen at run time.
+static void force_pass_any(const PassData& d, bool wall_reactions, bool lam, bool sps, bool av) {
+  if (lam && sps && av) return force_pass<KT, true, true, true>(d, wall_reactions);
+  if (lam && av) return force_pass<KT, true, false, true>(d, wall_reactions);
+  if (sps && av) return force_pass<KT, false, true, true>(d, wall_reactions);
+  if (sps && lam) return force_pass<KT, true, true, false>(d, wall_reactions);
+  if (sps) return force_pass<KT, false, true, false>(d, wall_reactions);
+  if (lam) return force_pass<KT, true, false, false>(d, wall_reactions);
+  if (av) return force_pass<KT, false, false, true>(d, wall_reactions);
+  return force_pass<KT, false, false, false>(d, wall_reactions);
+}
+
 // Pressure of wall and body particles (Adami, Hu & Adams 2012): the Shepard average of the
 // surrounding fluid pressure plus the hydrostatic term, p_w = sum_f (p_f + rho_f (g - a_w).r_wf) W / sum_f W.
 template <KernelType KT>
 static void wall_pressure_pass(const PassData& d) {
   const Kernel Kc(KT, d.h);
   const CellGrid& grid = d.grid;
+  const NeighbourList& nl = d.nl;
   Particles& P = d.P;
   const std::size_t n = P.size();
   const double sup2 = Kc.support() * Kc.support();
@@ -333,17 +446,17 @@ static void wall_pressure_pass(const PassData& d) {
     if (P.kind[w] == kFluid) continue;
     const double xw = P.x[w], yw = P.y[w];
     double num = 0, den = 0, ux = 0, uy = 0;
-    for_each_candidate(grid, grid.cell_of[w], [&](std::uint32_t f) {
-      if (P.kind[f] != kFluid) return;
+    for (const std::uint32_t* j = nl.begin(w); j != nl.end(w); ++j) {
+      const std::uint32_t f = *j;
       const double rx = grid.dx_image(xw - P.x[f]), ry = yw - P.y[f];
       const double r2 = rx * rx + ry * ry;
-      if (r2 >= sup2) return;
+      if (r2 >= sup2) continue;
       const double wk = Kc.W(std::sqrt(r2));
       num += (P.p[f] + P.rho[f] * (gvx * rx + gvy * ry)) * wk;
       ux += P.vx[f] * wk;
       uy += P.vy[f] * wk;
       den += wk;
-    });
+    }
     if (extrapolate_p) {
       const double pw = den > 0 ? num / den : 0.0;
       P.p[w] = pw > 0 ? pw : 0.0;
@@ -353,10 +466,42 @@ static void wall_pressure_pass(const PassData& d) {
   }
 }
 
+void Simulation::update_volumes() {
+  const std::size_t n = P_.size();
+  scratch_.vol.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) scratch_.vol[i] = P_.mass[i] / P_.rho[i];
+}
+
+// Per-particle factors of the force pass: V = m/rho, Q = p/rho^2 L and tr = (L_xx + L_yy)/2.
+void Simulation::update_force_factors() {
+  update_volumes();
+  const std::size_t n = P_.size();
+  Scratch& S = scratch_;
+  S.qxx.resize(n);
+  S.qxy.resize(n);
+  S.qyy.resize(n);
+  S.tr.resize(n);
+  const bool kgc = case_.kernel_correction;
+  const bool colagrossi = case_.pressure_form == Case::PressureForm::Colagrossi;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool fluid = P_.kind[i] == kFluid;
+    // Q = p/rho^2 L (eq. 13) or p L (Colagrossi: the pair weight is then V_b / rho_a, not m_b)
+    const double f = !fluid ? 0.0 : colagrossi ? P_.p[i] : P_.p[i] / (P_.rho[i] * P_.rho[i]);
+    const double lxx = kgc && fluid ? P_.cxx[i] : 1.0, lxy = kgc && fluid ? P_.cxy[i] : 0.0,
+                 lyy = kgc && fluid ? P_.cyy[i] : 1.0;
+    S.qxx[i] = f * lxx;
+    S.qxy[i] = f * lxy;
+    S.qyy[i] = f * lyy;
+    S.tr[i] = 0.5 * (lxx + lyy);
+  }
+}
+
 void Simulation::wall_pressures() {
   if (case_.wall_pressure != Case::WallPressure::Extrapolated && !case_.wall_no_slip) return;
   const double t0 = omp_get_wtime();
-  const PassData d{case_, grid_, P_, mu_, nu_, c0_, K_.h};
+  const PassData d{case_, grid_, nlist_, P_, mu_, nu_, scratch_, c0_, K_.h};
   switch (case_.kernel) {
     case KernelType::NewCubic: wall_pressure_pass<KernelType::NewCubic>(d); break;
     case KernelType::CubicSpline: wall_pressure_pass<KernelType::CubicSpline>(d); break;
@@ -374,28 +519,34 @@ void Simulation::density_rates() {
     gyx_.resize(n);
     gyy_.resize(n);
   }
-  const PassData d{case_, grid_, P_, mu_, nu_, c0_, K_.h};
-  switch (case_.kernel) {
-    case KernelType::NewCubic: pairs_ = density_pass<KernelType::NewCubic>(d, gxx_, gxy_, gyx_, gyy_); break;
-    case KernelType::CubicSpline: pairs_ = density_pass<KernelType::CubicSpline>(d, gxx_, gxy_, gyx_, gyy_); break;
-    case KernelType::Wendland: pairs_ = density_pass<KernelType::Wendland>(d, gxx_, gxy_, gyx_, gyy_); break;
-  }
+  update_volumes();
+  const PassData d{case_, grid_, nlist_, P_, mu_, nu_, scratch_, c0_, K_.h};
+  pairs_ = with_kernel(case_.kernel, [&](auto kt) {
+    constexpr KernelType KT = decltype(kt)::value;
+    const bool kgc = case_.kernel_correction, sps = case_.smagorinsky_cs > 0;
+    if (kgc && sps) return density_pass<KT, true, true>(d, gxx_, gxy_, gyx_, gyy_);
+    if (kgc) return density_pass<KT, true, false>(d, gxx_, gxy_, gyx_, gyy_);
+    if (sps) return density_pass<KT, false, true>(d, gxx_, gxy_, gyx_, gyy_);
+    return density_pass<KT, false, false>(d, gxx_, gxy_, gyx_, gyy_);
+  });
   times_.interaction += omp_get_wtime() - t0;
 }
 
 void Simulation::compute_rates() {
   const double t0 = omp_get_wtime();
-  const PassData d{case_, grid_, P_, mu_, nu_, c0_, K_.h};
-  switch (case_.kernel) {
-    case KernelType::NewCubic: force_pass<KernelType::NewCubic>(d, wall_reactions_); break;
-    case KernelType::CubicSpline: force_pass<KernelType::CubicSpline>(d, wall_reactions_); break;
-    case KernelType::Wendland: force_pass<KernelType::Wendland>(d, wall_reactions_); break;
-  }
+  update_force_factors();
+  const PassData d{case_, grid_, nlist_, P_, mu_, nu_, scratch_, c0_, K_.h};
+  with_kernel(case_.kernel, [&](auto kt) {
+    constexpr KernelType KT = decltype(kt)::value;
+    const bool lam = case_.laminar_viscosity, sps = case_.smagorinsky_cs > 0, av = case_.artificial_viscosity > 0;
+    force_pass_any<KT>(d, wall_reactions_, lam, sps, av);
+  });
   times_.interaction += omp_get_wtime() - t0;
   const double t1 = omp_get_wtime();
   sum_body_forces();
   times_.bodies += omp_get_wtime() - t1;
 }
+
 
 void Simulation::sum_body_forces() {
   for (auto& b : bodies_) b.fx = b.fy = b.torque = 0;
@@ -436,26 +587,29 @@ void Simulation::shepard_filter() {
   std::vector<double> out(n);
   const double sup2 = K_.support() * K_.support();
   const Kernel K = K_;
+  const double w0 = K.W(0.0);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < n; ++a) {
     out[a] = P_.rho[a];
     if (P_.kind[a] != kFluid) continue;
     const int pha = P_.phase[a];
-    double num = 0, den = 0;
+    double num = P_.mass[a] * w0, den = P_.mass[a] / P_.rho[a] * w0;
     const double xa = P_.x[a], ya = P_.y[a];
-    for_each_candidate(grid_, grid_.cell_of[a], [&](std::uint32_t b) {
-      if (P_.kind[b] != kFluid || P_.phase[b] != pha) return;
+    for (const std::uint32_t* j = nlist_.begin(a); j != nlist_.split(a); ++j) {
+      const std::uint32_t b = *j;
+      if (P_.phase[b] != pha) continue;
       const double rx = grid_.dx_image(xa - P_.x[b]), ry = ya - P_.y[b];
       const double r2 = rx * rx + ry * ry;
-      if (r2 >= sup2) return;
+      if (r2 >= sup2) continue;
       const double w = K.W(std::sqrt(r2));
       num += P_.mass[b] * w;
       den += P_.mass[b] / P_.rho[b] * w;
-    });
+    }
     if (den > 0) out[a] = num / den;
   }
   for (std::size_t a = 0; a < n; ++a) P_.rho[a] = out[a];
 }
+
 
 // Free-surface rule (19): a particle whose kernel sum is below beta gets rho = rho0.
 void Simulation::free_surface_rule() {
@@ -474,9 +628,9 @@ double Simulation::compute_dt() const {
 #pragma omp parallel for schedule(static) reduction(max : vmax, amax, numax, kmax)
   for (std::size_t i = 0; i < n; ++i) {
     if (P_.kind[i] != kFluid) continue;
-    const double v = std::hypot(P_.vx[i], P_.vy[i]);
+    const double v = std::sqrt(P_.vx[i] * P_.vx[i] + P_.vy[i] * P_.vy[i]);
     vmax = std::max(vmax, v);
-    amax = std::max(amax, std::hypot(P_.ax[i], P_.ay[i]));
+    amax = std::max(amax, std::sqrt(P_.ax[i] * P_.ax[i] + P_.ay[i] * P_.ay[i]));
     numax = std::max(numax, nu_[static_cast<std::size_t>(P_.phase[i])] + P_.nut[i]);
     if (absorber && P_.x[i] >= case_.absorber.x0 && P_.x[i] <= case_.absorber.x1)
       kmax = std::max(kmax, nu_[static_cast<std::size_t>(P_.phase[i])] * case_.absorber.n_w / case_.absorber.Kp +
@@ -671,7 +825,7 @@ void Simulation::step(double dt_cap) {
   t_ += hdt;
   inlet_emit();
   inlet_hold();
-  neighbour_search();
+  update_neighbours(hdt);
   density_rates();
   ti = omp_get_wtime();
   {
@@ -700,8 +854,7 @@ void Simulation::step(double dt_cap) {
   times_.bodies += omp_get_wtime() - tb;
   t_ += hdt;
   wall_pressures();
-  // the cell list of the half step stays valid: cells are 10% larger than the support and no
-  // particle moves that far in half a step (checked in compute_dt through the CFL limit)
+  // the neighbour list of the half step stays valid to here (update_neighbours looked ahead)
   compute_rates();
   ti = omp_get_wtime();
   {
@@ -730,8 +883,11 @@ void Simulation::restore(double t, long steps, double dt, long next_id, double i
   inlet_row_y_ = inlet_row_y;
   bodies_ = bodies;
   phase_mass0_ = phase_mass0;
-  // The saved rates belong to this state; the particles are already sorted by cell.
-  neighbour_search();
+  // The saved rates belong to this state. The particles are in the cell order of the last
+  // list build, at (xref, yref): rebuild that same list without moving them.
+  if (!grid_.index_sorted(P_.xref, P_.yref))
+    throw std::runtime_error("checkpoint: particles are not in the cell order of their reference positions");
+  nlist_.build(grid_, P_, P_.xref.data(), P_.yref.data(), grid_.cell);
   rates_valid_ = true;
 }
 

@@ -55,6 +55,7 @@ TEST(Kernel, DerivativesMatchFiniteDifferences) {
       EXPECT_NEAR(K.dWdr(r), (K.W(r + e) - K.W(r - e)) / (2 * e), 1e-5 * (1 + std::abs(K.dWdr(r)))) << kernel_name(t);
       EXPECT_NEAR(K.d2Wdr2(r), (K.dWdr(r + e) - K.dWdr(r - e)) / (2 * e), 1e-4 * (1 + std::abs(K.d2Wdr2(r))))
           << kernel_name(t) << " r=" << r;
+      EXPECT_NEAR(K.F(r) * r, K.dWdr(r), 1e-12 * (1 + std::abs(K.dWdr(r)))) << kernel_name(t) << " r=" << r;
     }
   }
 }

@@ -39,6 +39,36 @@ TEST(Terms, PressurePairForcesSumToZero) {
   }
 }
 
+TEST(Terms, ColagrossiPressureIsAntisymmetricAndMatchesEq13ForOneDensity) {
+  const Kernel K(KernelType::NewCubic, 0.013);
+  const double ma = 0.11, mb = 0.093, rhoa = 1003, rhob = 851, pa = 3000, pb = 2500;
+  const Pair ab = make_pair(K, 0.004, -0.007), ba = make_pair(K, -0.004, 0.007);
+  const Sym2 La{1.02, 0.01, 0.98}, Lb{1.05, -0.02, 1.01}, I{};
+  for (double cp : {0.0, 0.2}) {
+    const V2 ca = pressure_colagrossi(cp, mb, pa, rhoa, La, pb, rhob, Lb, ab.gx, ab.gy);
+    const V2 cb = pressure_colagrossi(cp, ma, pb, rhob, Lb, pa, rhoa, La, ba.gx, ba.gy);
+    EXPECT_NEAR(ma * ca.x + mb * cb.x, 0.0, 1e-12);
+    EXPECT_NEAR(ma * ca.y + mb * cb.y, 0.0, 1e-12);
+    EXPECT_GT(ca.x * ab.rx + ca.y * ab.ry, 0.0);  // repulsive
+    // with one density (and L = I) the two forms are the same expression
+    const V2 c1 = pressure_colagrossi(cp, mb, pa, rhoa, I, pb, rhoa, I, ab.gx, ab.gy);
+    const V2 p1 = pressure(cp, mb, pa, rhoa, pb, rhoa, ab.gx, ab.gy);
+    EXPECT_NEAR(c1.x, p1.x, 1e-12 * std::abs(p1.x));
+    EXPECT_NEAR(c1.y, p1.y, 1e-12 * std::abs(p1.y));
+  }
+  // A uniform pressure pushes nothing, also at the interface: a water particle between an oil
+  // neighbour above and a water neighbour below, on a lattice of spacing dx (m = rho dx^2).
+  // Colagrossi's form cancels exactly; (13) leaves a net force from the lighter neighbour.
+  const double dx = 0.01, p = 5000;
+  const Pair up = make_pair(K, 0.0, -dx), down = make_pair(K, 0.0, dx);  // r_ab = r_a - r_b
+  const V2 c_up = pressure_colagrossi(0, 850 * dx * dx, p, 1000, I, p, 850, I, up.gx, up.gy);
+  const V2 c_dn = pressure_colagrossi(0, 1000 * dx * dx, p, 1000, I, p, 1000, I, down.gx, down.gy);
+  const V2 p_up = pressure(0, 850 * dx * dx, p, 1000, p, 850, up.gx, up.gy);
+  const V2 p_dn = pressure(0, 1000 * dx * dx, p, 1000, p, 1000, down.gx, down.gy);
+  EXPECT_NEAR(c_up.y + c_dn.y, 0.0, 1e-12 * std::abs(c_up.y));
+  EXPECT_GT(std::abs(p_up.y + p_dn.y), 0.01 * std::abs(p_up.y));
+}
+
 TEST(Terms, InterfaceCoefficient) {
   EXPECT_EQ(interface_coefficient(true, 0.2), 0.0);
   EXPECT_EQ(interface_coefficient(false, 0.2), 0.2);

@@ -118,6 +118,9 @@ struct Case {
   // the hydrostatic term, Adami et al. 2012), "mirror" (the paper's (20): p_b = p_a), or
   // "mirror_hydrostatic" (p_b = p_a + rho_a g.(r_b - r_a))
   enum class WallPressure { Extrapolated, Mirror, MirrorHydrostatic } wall_pressure = WallPressure::Extrapolated;
+  // pressure term of the momentum equation: eq. (13)'s (p_a/rho_a^2 + p_b/rho_b^2) m_b, or
+  // Colagrossi & Landrini's (p_a + p_b)/(rho_a rho_b) m_b, consistent across a density jump
+  enum class PressureForm { Paper, Colagrossi } pressure_form = PressureForm::Paper;
   bool hydrostatic_init = true;
   bool kernel_correction = true;   // corrected kernel gradient in the pressure term (Bonet & Lok)
   Vec2 body_force{0.0, 0.0};       // extra uniform acceleration (Poiseuille driving force)

@@ -28,6 +28,11 @@ struct CellGrid {
   /// outside the domain, or -1 if all are inside (then nothing is reordered).
   long build(Particles& P, std::vector<std::uint32_t>& order_scratch);
 
+  /// Fill cell_of and cell_start for particles at (x, y) that are already in cell order,
+  /// without moving them (used on resume). Returns false if they are not in cell order or
+  /// one lies outside the domain.
+  bool index_sorted(const std::vector<double>& x, const std::vector<double>& y);
+
   /// The (up to 3) x cell indices neighbouring cx, taking periodicity into account.
   int neighbour_columns(int cx, int out[3]) const;
 

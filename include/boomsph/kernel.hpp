@@ -32,7 +32,7 @@ struct Kernel {
   double support() const { return 2.0 * h; }
 
   /// W(r, h)
-  double W(double r) const {
+  [[gnu::always_inline]] double W(double r) const {
     const double s = r * inv_h;
     if (s >= 2.0) return 0.0;
     switch (type) {
@@ -56,7 +56,7 @@ struct Kernel {
   }
 
   /// dW/dr. The gradient is grad_a W_ab = dWdr(r) * r_ab / r.
-  double dWdr(double r) const {
+  [[gnu::always_inline]] double dWdr(double r) const {
     const double s = r * inv_h;
     if (s >= 2.0) return 0.0;
     switch (type) {
@@ -76,6 +76,17 @@ struct Kernel {
       }
     }
     return 0.0;
+  }
+
+  /// dW/dr / r, so that grad_a W_ab = F(r) r_ab (no division for the Wendland kernel).
+  [[gnu::always_inline]] double F(double r) const {
+    if (type == KernelType::Wendland) {
+      const double s = r * inv_h;
+      if (s >= 2.0) return 0.0;
+      const double t = 1.0 - 0.5 * s;
+      return -5.0 * alpha * inv_h * inv_h * t * t * t;
+    }
+    return dWdr(r) / r;
   }
 
   /// d2W/dr2 (for the tests of the paper's claim about the new kernel).

@@ -29,6 +29,9 @@ struct Particles {
   std::vector<double> cxx, cxy, cyy;
   // kernel sum  sum_b W_ab V_b  of eq. (19), for the free-surface rule and output
   std::vector<double> wsum;
+  // position at the last neighbour-list build (the list is valid while no particle has moved
+  // more than half the skin since)
+  std::vector<double> xref, yref;
   std::vector<std::int32_t> id;
   std::vector<std::int16_t> phase;  // fluid phase index; -1 for walls and bodies
   std::vector<std::uint8_t> kind;   // Kind
@@ -49,12 +52,12 @@ struct Particles {
 
   template <class F> void for_each_double_array(F&& f) {
     for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
-                    &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum})
+                    &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum, &xref, &yref})
       f(*a);
   }
   template <class F> void for_each_double_array(F&& f) const {
     for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
-                    &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum})
+                    &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum, &xref, &yref})
       f(*a);
   }
 };

@@ -42,6 +42,17 @@ inline V2 pressure_corrected(double cab, double m_b, double p_a, double rho_a, c
           fa * (La.xy * gx + La.yy * gy) + fb * (Lb.xy * gx + Lb.yy * gy)};
 }
 
+/// Pressure acceleration in Colagrossi & Landrini's (2003) form: -(1 + C_ab) m_b (p_a L_a +
+/// p_b L_b)/(rho_a rho_b) grad_a W_ab. For one phase it differs from (13) only at second order;
+/// across a density jump it is consistent with grad p / rho_a, where (13) weights the lighter
+/// neighbour's pressure by 1/rho_b^2. Antisymmetric: m_a times it is symmetric in a, b.
+inline V2 pressure_colagrossi(double cab, double m_b, double p_a, double rho_a, const Sym2& La, double p_b,
+                              double rho_b, const Sym2& Lb, double gx, double gy) {
+  const double f = -(1.0 + cab) * m_b / (rho_a * rho_b);
+  return {f * (p_a * (La.xx * gx + La.xy * gy) + p_b * (Lb.xx * gx + Lb.xy * gy)),
+          f * (p_a * (La.xy * gx + La.yy * gy) + p_b * (Lb.xy * gx + Lb.yy * gy))};
+}
+
 /// The correction matrix from M = sum_b V_b r_ba (x) grad_a W_ab: L = M^-1 where M is well
 /// conditioned (det >= 0.5, a particle with a full neighbourhood), the identity elsewhere.
 inline Sym2 correction_matrix(double mxx, double mxy, double myy) {

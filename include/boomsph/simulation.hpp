@@ -8,6 +8,7 @@
 #include "boomsph/case.hpp"
 #include "boomsph/grid.hpp"
 #include "boomsph/kernel.hpp"
+#include "boomsph/neighbours.hpp"
 #include "boomsph/particles.hpp"
 
 namespace boomsph {
@@ -28,6 +29,13 @@ struct Body {
   double y_skirt_local = 0;  // body-frame y of the skirt's lowest point
 };
 
+/// Per-particle factors recomputed before each interaction loop (not part of the state).
+struct Scratch {
+  std::vector<double> vol;            // m / rho
+  std::vector<double> qxx, qxy, qyy;  // p / rho^2 times the correction matrix L
+  std::vector<double> tr;             // (L_xx + L_yy) / 2
+};
+
 struct StepTimes {
   double neighbour = 0, interaction = 0, integration = 0, bodies = 0, output = 0;
 };
@@ -44,6 +52,7 @@ public:
   Particles& particles() { return P_; }
   const Particles& particles() const { return P_; }
   const CellGrid& grid() const { return grid_; }
+  const NeighbourList& neighbours() const { return nlist_; }
   const Kernel& kernel() const { return K_; }
   double time() const { return t_; }
   long steps() const { return steps_; }
@@ -71,8 +80,13 @@ public:
   long next_id() const { return next_id_; }
   double inlet_row_y() const { return inlet_row_y_; }
 
-  /// Sort particles by cell and rebuild the cell list (throws InstabilityError if one left the domain).
+  /// Sort particles by cell and rebuild the cell list and the neighbour list (throws
+  /// InstabilityError if one left the domain).
   void neighbour_search();
+  /// Rebuild the neighbour list if a particle may move more than half the skin by the end of
+  /// the step (hdt: the half step still to drift).
+  void update_neighbours(double hdt);
+  long list_builds() const { return list_builds_; }
   /// Pass 1: drho, kernel sums and velocity gradients at the current state.
   void density_rates();
   /// Pressure carried by wall and body particles (extrapolated wall pressure).
@@ -88,6 +102,8 @@ private:
   void free_surface_rule();
   void update_pressure();
   void update_turbulence();
+  void update_volumes();
+  void update_force_factors();
   void sum_body_forces();
   void move_bodies(double dt);
   void kick_bodies(double half_dt);
@@ -100,6 +116,8 @@ private:
   Case case_;
   Particles P_;
   CellGrid grid_;
+  NeighbourList nlist_;
+  Scratch scratch_;
   Kernel K_;
   std::vector<std::uint32_t> order_;
   std::vector<double> rho_half_;
@@ -112,6 +130,7 @@ private:
   double t_ = 0, dt_ = 0;
   long steps_ = 0;
   long pairs_ = 0;
+  long list_builds_ = 0;
   long next_id_ = 0;
   double still_level_ = 0;
   double inlet_released_ = 0, inlet_planned_ = 0, inlet_row_y_ = -1e300;
