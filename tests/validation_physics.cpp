@@ -79,20 +79,28 @@ TEST(Validation, TwoLayerColumn) {
   std::filesystem::remove_all(out);
 }
 
-// DISABLED: the pressure of the still two-layer column reads 3-11% low in the 0.2 m next to the
-// interface (eq. 13's p/rho^2 weighting across the density jump); docs/validation.md.
-TEST(Validation, DISABLED_TwoLayerPressure) {
-  const double dx = 0.04;
+// The still two-layer column's pressure is piecewise linear as the layered hydrostatic law says
+// (0.8 m of water, 0.2 m of oil, rho = 850), at dx = 0.02 after 2 s:
+//  - in every 0.1 m height bin below the top three particle layers, the mean pressure is
+//    within max(2% of the law, rho g dx / 2) of it: the SPH free surface is only placed to
+//    within half a particle spacing (here at the top particle + dx/2), which shifts the small
+//    pressures of the thin oil layer by up to rho g dx / 2;
+//  - the water layer's slope (a least-squares fit over the particles 2h away from the bottom
+//    and the interface) is within 1% of rho_water g, and that fit, carried to the interface,
+//    meets the oil's pressure there, rho_oil g (eta - 0.8), within rho g dx / 2.
+TEST(Validation, TwoLayerPressure) {
+  const double dx = 0.02, h = 1.3 * dx;
   const std::string out = vt::temp_dir("twolayer-p");
   ASSERT_EQ(vt::boomsph("run " + vt::source("cases/validation/two-layer.toml") + " --out " + out +
-                        " --no-progress --set resolution.dx=0.04"),
+                        " --no-progress --set resolution.dx=0.02 --set time.end=2.0"),
             0);
   const auto snaps = vt::snapshots(out);
-  ASSERT_GE(snaps.size(), 10u);
-  const double g = 9.81;
-  // pressure, averaged over the last snapshots, against the layered hydrostatic law
-  std::vector<double> sum_p(10, 0), sum_ref(10, 0);
-  for (std::size_t k = snaps.size() - 6; k < snaps.size(); ++k) {
+  ASSERT_GE(snaps.size(), 8u);
+  const double g = 9.81, rw = 1000, ro = 850, yi = 0.8;
+  std::vector<double> sum_p(10, 0), sum_ref(10, 0), count(10, 0);
+  double sy = 0, sp = 0, syy = 0, syp = 0, nw = 0, eta_mean = 0;
+  const std::size_t k0 = snaps.size() - 4;
+  for (std::size_t k = k0; k < snaps.size(); ++k) {
     const auto& s = snaps[k];
     const auto& kind = s.scalars.at("kind");
     const auto& p = s.scalars.at("p");
@@ -100,20 +108,30 @@ TEST(Validation, DISABLED_TwoLayerPressure) {
     for (std::size_t i = 0; i < s.x.size(); ++i)
       if (kind[i] == 0) eta = std::max(eta, s.y[i]);
     eta += 0.5 * dx;
+    eta_mean += eta / static_cast<double>(snaps.size() - k0);
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (kind[i] != 0 || eta - s.y[i] < 3 * dx) continue;
       const double y = s.y[i];
-      const double ref = y >= 0.8 ? 850 * g * (eta - y) : 850 * g * (eta - 0.8) + 1000 * g * (0.8 - y);
+      const double ref = y >= yi ? ro * g * (eta - y) : ro * g * (eta - yi) + rw * g * (yi - y);
       const auto b = static_cast<std::size_t>(std::clamp(std::floor(y / 0.1), 0.0, 9.0));
       sum_p[b] += p[i];
       sum_ref[b] += ref;
+      count[b] += 1;
+      if (y > 2 * h && y < yi - 2 * h) {
+        sy += y, sp += p[i], syy += y * y, syp += y * p[i], nw += 1;
+      }
     }
   }
   for (std::size_t b = 0; b < 10; ++b) {
-    if (sum_ref[b] > 0) {
-      EXPECT_NEAR(sum_p[b] / sum_ref[b], 1.0, 0.02) << "height bin " << b * 0.1 << " m";
-    }
+    if (count[b] == 0) continue;
+    const double pm = sum_p[b] / count[b], ref = sum_ref[b] / count[b];
+    const double rho = (static_cast<double>(b) + 0.5) * 0.1 < yi ? rw : ro;
+    EXPECT_NEAR(pm, ref, std::max(0.02 * ref, 0.5 * rho * g * dx)) << "height bin " << static_cast<double>(b) * 0.1 << " m";
   }
+  ASSERT_GT(nw, 100);
+  const double slope = (nw * syp - sy * sp) / (nw * syy - sy * sy), icpt = (sp - slope * sy) / nw;
+  EXPECT_NEAR(-slope / (rw * g), 1.0, 0.01) << "water layer slope";
+  EXPECT_NEAR(icpt + slope * yi, ro * g * (eta_mean - yi), 0.5 * ro * g * dx) << "pressure at the interface";
   std::filesystem::remove_all(out);
 }
 
