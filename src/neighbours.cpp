@@ -12,15 +12,13 @@ void NeighbourList::build(const CellGrid& g, const Particles& P, const double* X
   if (blocks_.size() < nb) blocks_.resize(nb);
   start_.resize(n);
   mid_.resize(n);
-  stop_.resize(n);
   const double r2max = radius * radius;
   const std::uint8_t* KIND = P.kind.data();
 #pragma omp parallel
   {
-    std::vector<std::uint32_t> solids;
+    std::vector<std::uint32_t> solids, buf;
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t k = 0; k < nb; ++k) {
-      std::vector<std::uint32_t>& buf = blocks_[k];
       buf.clear();
       const std::size_t a1 = std::min(n, (k + 1) * kBlock);
       for (std::size_t a = k * kBlock; a < a1; ++a) {
@@ -37,8 +35,14 @@ void NeighbourList::build(const CellGrid& g, const Particles& P, const double* X
         });
         mid_[a] = static_cast<std::uint32_t>(buf.size());
         buf.insert(buf.end(), solids.begin(), solids.end());
-        stop_[a] = static_cast<std::uint32_t>(buf.size());
       }
+      // copied into a block of its own size (a growing vector would hold up to twice that)
+      std::vector<std::uint32_t>& blk = blocks_[k];
+      if (blk.capacity() < buf.size() || blk.capacity() > buf.size() + buf.size() / 4) {
+        std::vector<std::uint32_t>().swap(blk);
+        blk.reserve(buf.size() + buf.size() / 16);
+      }
+      blk.assign(buf.begin(), buf.end());
     }
   }
 }
@@ -50,7 +54,7 @@ std::size_t NeighbourList::entries() const {
 }
 
 std::size_t NeighbourList::bytes() const {
-  std::size_t s = (start_.capacity() + mid_.capacity() + stop_.capacity()) * 4;
+  std::size_t s = (start_.capacity() + mid_.capacity()) * 4;
   for (const auto& b : blocks_) s += b.capacity() * 4;
   return s;
 }

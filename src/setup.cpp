@@ -186,7 +186,6 @@ Simulation::Simulation(const Case& c) : case_(c) {
   still_level_ = case_.flume.enabled ? case_.flume.depth : ymax + 0.5 * case_.dx;
 
   hydrostatic_init();
-  for (std::size_t i = 0; i < P_.size(); ++i) P_.rhoh[i] = P_.rho[i];
   phase_mass0_.assign(case_.phases.size(), 0.0);
   for (std::size_t i = 0; i < P_.size(); ++i)
     if (P_.is_fluid(i)) phase_mass0_[static_cast<std::size_t>(P_.phase[i])] += P_.mass[i];
@@ -220,7 +219,7 @@ Simulation::Simulation(const Case& c) : case_(c) {
     // cells (and the neighbour-list radius) the support plus a skin: the list stays valid over
     // several steps (Simulation::update_neighbours), and at least for the rest of a step after
     // a rebuild at the half step (no particle moves more than cfl*h/2 in half a step)
-    grid_.init(dmin[0], dmin[1], dmax[0], dmax[1], K_.support() * (1.0 + std::max(0.2, 0.5 * case_.cfl)),
+    grid_.init(dmin[0], dmin[1], dmax[0], dmax[1], K_.support() * (1.0 + std::max(0.1, 0.5 * case_.cfl)),
                case_.periodic_x);
   } catch (const std::invalid_argument& e) {
     throw CaseError(fmt::format("{}: key 'domain': {}", case_.file, e.what()));

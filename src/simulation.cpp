@@ -237,7 +237,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
 
 // Pass 2: momentum (13)-(15), wall force (20), porous drag (24), and the reaction (21) on
 // body particles (and on fixed walls when asked).
-template <KernelType KT, bool LAM, bool SPS, bool AV>
+template <KernelType KT, bool KGC, bool LAM, bool SPS>
 static void force_pass(const PassData& d, bool wall_reactions) {
   const Kernel Kc(KT, d.h);
   const Case& cs = d.cs;
@@ -277,12 +277,13 @@ static void force_pass(const PassData& d, bool wall_reactions) {
   const double* CYY = P.cyy.data();
   const double* VOL = S.vol.data();
   const double* QXX = S.qxx.data();
-  const double* QXY = S.qxy.data();
-  const double* QYY = S.qyy.data();
+  // with the correction: Q = (qxx, qxy, qyy) and tr per particle; without: Q = qxx I, tr = 1
+  const double* QXY = KGC ? S.qxy.data() : nullptr;
+  const double* QYY = KGC ? S.qyy.data() : nullptr;
   const double* TR = S.tr.data();
   const bool colagrossi = cs.pressure_form == Case::PressureForm::Colagrossi;
   const double* WB = colagrossi ? VOL : M;  // pair weight of the pressure term
-  const bool kgc = cs.kernel_correction;
+  const bool av = alpha_av > 0;
   const std::uint8_t* KIND = P.kind.data();
   const std::int16_t* PH = P.phase.data();
 
@@ -297,8 +298,9 @@ static void force_pass(const PassData& d, bool wall_reactions) {
       const double rxxa = RXX[a] * inv_rhoa, rxya = RXY[a] * inv_rhoa, ryya = RYY[a] * inv_rhoa;
       // the wall's viscous stress carries the eddy viscosity too (Smagorinsky wall friction)
       const double mua_wall = mua + rhoa * NUT[a];
-      const terms::Sym2 La = kgc ? terms::Sym2{CXX[a], CXY[a], CYY[a]} : terms::Sym2{};
-      const double qxxa = QXX[a], qxya = QXY[a], qyya = QYY[a], tra = TR[a];
+      const terms::Sym2 La = KGC ? terms::Sym2{CXX[a], CXY[a], CYY[a]} : terms::Sym2{};
+      const double qxxa = QXX[a];
+      const double qxya = KGC ? QXY[a] : 0.0, qyya = KGC ? QYY[a] : qxxa, tra = KGC ? TR[a] : 1.0;
       double ax = 0, ay = 0, apx = 0, apy = 0;
       const std::uint32_t* const jb = nl.begin(a);
       const std::uint32_t* const js = nl.split(a);
@@ -317,12 +319,13 @@ static void force_pass(const PassData& d, bool wall_reactions) {
         // minus (13) (terms::pressure_corrected): Q = p/rho^2 L and weight m_b, or, in
         // Colagrossi's form (terms::pressure_colagrossi), Q = p L and weight V_b (times 1/rho_a below)
         const double fab = -(1.0 + terms::interface_coefficient(pha == phb, cp)) * WB[b];
-        const double sxx = qxxa + QXX[b], sxy = qxya + QXY[b], syy = qyya + QYY[b];
+        const double sxx = qxxa + QXX[b];
+        const double sxy = KGC ? qxya + QXY[b] : 0.0, syy = KGC ? qyya + QYY[b] : sxx;
         apx += fab * (sxx * gx + sxy * gy);
         apy += fab * (sxy * gx + syy * gy);
         if constexpr (LAM) {
           // (14) (terms::laminar), normalised by the mean trace of the correction matrices
-          const double fv = 0.5 * (tra + TR[b]) * VOL[b] * (mua + mu[static_cast<std::size_t>(phb)]) *
+          const double fv = (KGC ? 0.5 * (tra + TR[b]) : 1.0) * VOL[b] * (mua + mu[static_cast<std::size_t>(phb)]) *
                             (rx * gx + ry * gy) * inv_rhoa / (r2 + eta);
           ax += fv * uabx;
           ay += fv * uaby;
@@ -334,7 +337,7 @@ static void force_pass(const PassData& d, bool wall_reactions) {
           ax -= txx * gx + txy * gy;
           ay -= txy * gx + tyy * gy;
         }
-        if constexpr (AV) {
+        if (av) {
           const auto fa = terms::artificial_viscosity(alpha_av, c0, h, mb, rhoa, RHO[b], rx, ry, r2, eta, uabx, uaby, gx, gy);
           ax += fa.x;
           ay += fa.y;
@@ -355,7 +358,7 @@ static void force_pass(const PassData& d, bool wall_reactions) {
                                           vxa - GVX[b], vya - GVY[b], gx, gy);
         ax += fw.x;
         ay += fw.y;
-        if constexpr (AV) {
+        if (av) {
           const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhoa * Vb, rhoa, rhoa, rx, ry, r2, eta,
                                                       vxa - VX[b], vya - VY[b], gx, gy);
           ax += fa.x;
@@ -389,12 +392,12 @@ static void force_pass(const PassData& d, bool wall_reactions) {
         const double rhof = RHO[f];
         const double muf = mu[static_cast<std::size_t>(PH[f])] + rhof * NUT[f];
         const double pw = extrapolated ? PR[a] : terms::wall_pressure(hydro_wall, PR[f], rhof, gvx, gvy, rx, ry);
-        const terms::Sym2 Lf = kgc ? terms::Sym2{CXX[f], CXY[f], CYY[f]} : terms::Sym2{};
+        const terms::Sym2 Lf = KGC ? terms::Sym2{CXX[f], CXY[f], CYY[f]} : terms::Sym2{};
         const double cgx = Lf.xx * gx + Lf.xy * gy, cgy = Lf.xy * gx + Lf.yy * gy;
-        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, TR[f] * muf, no_slip, rx, ry, r2, eta, cgx, cgy,
+        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, (KGC ? TR[f] : 1.0) * muf, no_slip, rx, ry, r2, eta, cgx, cgy,
                                            VX[f] - GVX[a], VY[f] - GVY[a], gx, gy);
         double accx = acc.x, accy = acc.y;
-        if constexpr (AV) {
+        if (av) {
           const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhof * Va, rhof, rhof, rx, ry, r2, eta,
                                                       VX[f] - vxa, VY[f] - vya, gx, gy);
           accx += fa.x;
@@ -416,16 +419,18 @@ static void force_pass(const PassData& d, bool wall_reactions) {
   }
 }
 
-template <KernelType KT>
 // One loop per combination of the optional pair terms, chosen at run time.
-static void force_pass_any(const PassData& d, bool wall_reactions, bool lam, bool sps, bool av) {
-  if (lam && sps && av) return force_pass<KT, true, true, true>(d, wall_reactions);
-  if (lam && av) return force_pass<KT, true, false, true>(d, wall_reactions);
-  if (sps && av) return force_pass<KT, false, true, true>(d, wall_reactions);
-  if (sps && lam) return force_pass<KT, true, true, false>(d, wall_reactions);
-  if (sps) return force_pass<KT, false, true, false>(d, wall_reactions);
-  if (lam) return force_pass<KT, true, false, false>(d, wall_reactions);
-  if (av) return force_pass<KT, false, false, true>(d, wall_reactions);
+template <KernelType KT>
+static void force_pass_any(const PassData& d, bool wall_reactions, bool kgc, bool lam, bool sps) {
+  if (kgc) {
+    if (lam && sps) return force_pass<KT, true, true, true>(d, wall_reactions);
+    if (lam) return force_pass<KT, true, true, false>(d, wall_reactions);
+    if (sps) return force_pass<KT, true, false, true>(d, wall_reactions);
+    return force_pass<KT, true, false, false>(d, wall_reactions);
+  }
+  if (lam && sps) return force_pass<KT, false, true, true>(d, wall_reactions);
+  if (lam) return force_pass<KT, false, true, false>(d, wall_reactions);
+  if (sps) return force_pass<KT, false, false, true>(d, wall_reactions);
   return force_pass<KT, false, false, false>(d, wall_reactions);
 }
 
@@ -478,11 +483,12 @@ void Simulation::update_force_factors() {
   update_volumes();
   const std::size_t n = P_.size();
   Scratch& S = scratch_;
-  S.qxx.resize(n);
-  S.qxy.resize(n);
-  S.qyy.resize(n);
-  S.tr.resize(n);
   const bool kgc = case_.kernel_correction;
+  S.qxx.resize(n);
+  // without the correction L = I: only qxx is needed (kept small for memory)
+  S.qxy.resize(kgc ? n : 0);
+  S.qyy.resize(kgc ? n : 0);
+  S.tr.resize(kgc ? n : 0);
   const bool colagrossi = case_.pressure_form == Case::PressureForm::Colagrossi;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -492,9 +498,11 @@ void Simulation::update_force_factors() {
     const double lxx = kgc && fluid ? P_.cxx[i] : 1.0, lxy = kgc && fluid ? P_.cxy[i] : 0.0,
                  lyy = kgc && fluid ? P_.cyy[i] : 1.0;
     S.qxx[i] = f * lxx;
-    S.qxy[i] = f * lxy;
-    S.qyy[i] = f * lyy;
-    S.tr[i] = 0.5 * (lxx + lyy);
+    if (kgc) {
+      S.qxy[i] = f * lxy;
+      S.qyy[i] = f * lyy;
+      S.tr[i] = 0.5 * (lxx + lyy);
+    }
   }
 }
 
@@ -538,8 +546,7 @@ void Simulation::compute_rates() {
   const PassData d{case_, grid_, nlist_, P_, mu_, nu_, scratch_, c0_, K_.h};
   with_kernel(case_.kernel, [&](auto kt) {
     constexpr KernelType KT = decltype(kt)::value;
-    const bool lam = case_.laminar_viscosity, sps = case_.smagorinsky_cs > 0, av = case_.artificial_viscosity > 0;
-    force_pass_any<KT>(d, wall_reactions_, lam, sps, av);
+    force_pass_any<KT>(d, wall_reactions_, case_.kernel_correction, case_.laminar_viscosity, case_.smagorinsky_cs > 0);
   });
   times_.interaction += omp_get_wtime() - t0;
   const double t1 = omp_get_wtime();
@@ -743,7 +750,6 @@ void Simulation::inlet_emit() {
       if (clash) continue;
       const std::size_t k = P_.add(x, y_new, 0, -in.speed, rho, rho * dx * dx, in.phase, Kind::Fluid);
       P_.id[k] = static_cast<std::int32_t>(next_id_++);
-      P_.rhoh[k] = rho;
       inlet_released_ += rho * dx * dx;
     }
     inlet_row_y_ = y_new;

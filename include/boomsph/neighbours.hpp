@@ -27,14 +27,17 @@ public:
   /// Neighbours of particle a: fluid ones in [begin(a), split(a)), solid ones in [split(a), end(a)).
   const std::uint32_t* begin(std::size_t a) const { return blocks_[a / kBlock].data() + start_[a]; }
   const std::uint32_t* split(std::size_t a) const { return blocks_[a / kBlock].data() + mid_[a]; }
-  const std::uint32_t* end(std::size_t a) const { return blocks_[a / kBlock].data() + stop_[a]; }
+  const std::uint32_t* end(std::size_t a) const {
+    const std::size_t k = a / kBlock;
+    return blocks_[k].data() + ((a + 1) % kBlock == 0 || a + 1 == start_.size() ? blocks_[k].size() : start_[a + 1]);
+  }
 
   std::size_t entries() const;
   std::size_t bytes() const;
 
 private:
   std::vector<std::vector<std::uint32_t>> blocks_;
-  std::vector<std::uint32_t> start_, mid_, stop_;
+  std::vector<std::uint32_t> start_, mid_;  // offsets in the block; a particle's list ends where the next one's starts
 };
 
 }  // namespace boomsph

@@ -14,8 +14,6 @@ struct Particles {
   std::vector<double> x, y, vx, vy, rho, mass;
   // derived / rates
   std::vector<double> p, drho, ax, ay;
-  // density at the half step of the integrator
-  std::vector<double> rhoh;
   // reaction of the fluid on a wall or body particle, eq. (21) (force, N per metre)
   std::vector<double> fx, fy;
   // no-slip ghost velocity of a wall or body particle: 2 u_wall - (Shepard average of the fluid
@@ -51,12 +49,12 @@ struct Particles {
   std::size_t bytes() const;
 
   template <class F> void for_each_double_array(F&& f) {
-    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
+    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
                     &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum, &xref, &yref})
       f(*a);
   }
   template <class F> void for_each_double_array(F&& f) const {
-    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &rhoh, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
+    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
                     &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum, &xref, &yref})
       f(*a);
   }
