@@ -561,7 +561,11 @@ void Simulation::inlet_hold() {
 }
 
 // Oil inlet (SPEC 2): rows of particles created at y_in across the inlet width, moving down at
-// the inlet speed, one row each time the newest row has moved one dx; never on top of another.
+// the inlet speed; never on top of another. The nominal release speed x width x duration is
+// made of n_rows rows of nx particles, each particle carrying the area sx x sy it stands for
+// (sx = width / nx, sy = speed x duration / n_rows, both within half a spacing of dx), so the
+// released mass is rho0 x speed x width x duration exactly, whatever the rounding. A row is made
+// at t = 0 and then each time the newest row has moved sy, n_rows rows in all.
 void Simulation::inlet_emit() {
   const InletDef& in = case_.inlet;
   if (!in.enabled) return;
@@ -570,7 +574,11 @@ void Simulation::inlet_emit() {
   const double x0 = in.x_center - 0.5 * in.width;
   const bool started = inlet_row_y_ > -1e299;
   if (started) inlet_row_y_ -= in.speed * dt_;
-  if (t_ > in.duration) return;
+  const double stroke = in.speed * in.duration;
+  const long n_rows = std::max(1L, std::lround(stroke / dx));
+  const double sy = stroke / static_cast<double>(n_rows);
+  // row k is due at t = k sy / speed; the last (k = n_rows - 1) half a row interval before the end
+  if (t_ > in.duration - 0.5 * sy / in.speed) return;
   const long nx = std::max(1L, std::lround(in.width / dx));
   const double sx = in.width / static_cast<double>(nx);
   const std::size_t phase = static_cast<std::size_t>(in.phase);
@@ -587,16 +595,16 @@ void Simulation::inlet_emit() {
           if (rx * rx + ry * ry < clash2) clash = true;
         });
       if (clash) continue;
-      const std::size_t k = P_.add(x, y_new, 0, -in.speed, rho, rho * dx * dx, in.phase, Kind::Fluid);
+      const std::size_t k = P_.add(x, y_new, 0, -in.speed, rho, rho * sx * sy, in.phase, Kind::Fluid);
       P_.id[k] = static_cast<std::int32_t>(next_id_++);
       P_.rhoh[k] = rho;
-      inlet_released_ += rho * dx * dx;
+      inlet_released_ += rho * sx * sy;
     }
     inlet_row_y_ = y_new;
   };
   if (!started) emit_row(y_in);
-  // the cell list is stale for rows added in this loop; rows are dx apart, so no clash among them
-  while (inlet_row_y_ <= y_in - dx + 1e-12) emit_row(inlet_row_y_ + dx);
+  // the cell list is stale for rows added in this loop; rows are sy apart, so no clash among them
+  while (inlet_row_y_ <= y_in - sy + 1e-12) emit_row(inlet_row_y_ + sy);
 }
 
 void Simulation::check_state() {
