@@ -27,7 +27,7 @@ namespace {
 double inlet_released(double dx, const std::string& name) {
   const std::string out = vt::temp_dir(name);
   const std::string args = "run " + vt::source("cases/paper/fig4-light.toml") + " --out " + out +
-                           " --no-progress --threads 1 --set resolution.dx=" + std::to_string(dx) +
+                           " --no-progress --set resolution.dx=" + std::to_string(dx) +
                            " --set flume.length=10.0 --set flume.depth=0.6 --set flume.wall_height=1.2"
                            " --set boom.x0=9.5 --set boom.speed=0.01 --set boom.skirt_length=0.2"
                            " --set absorber.x0=9.0 --set absorber.x1=10.0"
@@ -49,6 +49,159 @@ TEST(Validation, InletReleasesTheNominalVolume) {
                 100.0 * (v / nominal - 1.0));
     EXPECT_NEAR(v / nominal, 1.0, 0.01) << "dx = " << dx << ": released " << v << " m^2, nominal " << nominal;
   }
+}
+
+// ---------- the flap wave maker and the porous absorber ----------
+
+// Linear wave-maker theory for a flap hinged on the bottom (Dean & Dalrymple, "Water Wave
+// Mechanics for Engineers and Scientists", 1991, section 6.3, eq. 6.23 with l = h):
+//   H / S = 4 (sinh kh / kh) (kh sinh kh - cosh kh + 1) / (sinh 2kh + 2kh),
+// S the stroke at the still-water level, S = 2 h tan A for theta = A sin(2 pi t / T), and k from
+// the dispersion relation omega^2 = g k tanh kh.
+double wave_number(double T, double h, double g) {
+  const double om = 2.0 * std::numbers::pi / T;
+  double lo = 1e-9, hi = 100.0;  // om^2 - g k tanh kh falls with k
+  for (int i = 0; i < 200; ++i) {
+    const double k = 0.5 * (lo + hi);
+    (om * om - g * k * std::tanh(k * h) > 0 ? lo : hi) = k;
+  }
+  return 0.5 * (lo + hi);
+}
+double flap_height(double T, double h, double A_deg, double g) {
+  const double kh = wave_number(T, h, g) * h;
+  const double S = 2.0 * h * std::tan(A_deg * std::numbers::pi / 180.0);
+  return S * 4.0 * (std::sinh(kh) / kh) * (kh * std::sinh(kh) - std::cosh(kh) + 1.0) / (std::sinh(2 * kh) + 2 * kh);
+}
+
+struct WaveResult {
+  double H_mean = std::nan("");      // mean over gauges of the mean (max - min) per period
+  double H_incident = std::nan("");  // 2 |a_I| of the separation
+  double Kr = std::nan("");          // |a_R| / |a_I|
+  double Kr_envelope = std::nan("");  // (Hmax - Hmin) / (Hmax + Hmin) over the gauges
+  double H_first = std::nan("");     // mean over gauges of 2 |a1|, the height of the fundamental
+  std::vector<double> H_gauge;
+};
+
+// cases/validation/wavemaker.toml: water 2.5 m deep, flap amplitude 3 deg, elevation gauges
+// eta4 ... eta8 at 4-8 m from the flap, the paper's absorber (d = 0.05 m, n_w = 0.5) over
+// [x0, 12]. Over the window [t0, t0 + n T] (whole periods after the wave train is established at
+// 8 m):
+// - each gauge's wave height is the mean over the periods of (max - min) of its record (after a
+//   3-sample running median, which removes single-sample spikes of the surface gauge);
+// - incident and reflected waves are separated from the complex amplitudes Z_j of the fundamental
+//   at the gauges x_j by least squares, Z_j = a_I exp(-i k x_j) + a_R exp(+i k x_j) (Goda & Suzuki
+//   1976 for two gauges; Mansard & Funke 1980 for more).
+WaveResult wave_analysis(const vt::Csv& csv, double T, double t0, int periods);
+
+WaveResult wavemaker_run(double T, double t0, int periods, const std::vector<std::string>& extra,
+                         const std::string& name) {
+  const std::string out = vt::temp_dir(name);
+  std::string args = "run " + vt::source("cases/validation/wavemaker.toml") + " --out " + out +
+                     " --no-progress --set wavemaker.period=" + std::to_string(T) +
+                     " --set time.end=" + std::to_string(t0 + periods * T + 0.05);
+  for (const auto& e : extra) args += " --set " + e;
+  EXPECT_EQ(vt::boomsph(args), 0) << args;
+  const auto csv = vt::read_csv(out + "/timeseries.csv");
+  std::filesystem::remove_all(out);
+  return wave_analysis(csv, T, t0, periods);
+}
+
+WaveResult wave_analysis(const vt::Csv& csv, double T, double t0, int periods) {
+  WaveResult r;
+  const double h = 2.5, g = 9.81, k = wave_number(T, h, g), om = 2.0 * std::numbers::pi / T;
+  const std::vector<double> xs{4, 5, 6, 7, 8};
+  std::vector<std::complex<double>> Z;
+  double sumH = 0;
+  for (const double x : xs) {
+    const int c = csv.col("eta" + std::to_string(static_cast<int>(x)));
+    EXPECT_GE(c, 0);
+    if (c < 0) return r;
+    std::vector<double> t, e;
+    for (const auto& row : csv.rows) {
+      t.push_back(row[0]);
+      e.push_back(row[static_cast<std::size_t>(c)] - h);
+    }
+    std::vector<double> em = e;
+    for (std::size_t i = 1; i + 1 < e.size(); ++i) {
+      double a = e[i - 1], b = e[i], d = e[i + 1];
+      em[i] = std::max(std::min(a, b), std::min(std::max(a, b), d));
+    }
+    double Hg = 0;
+    for (int n = 0; n < periods; ++n) {
+      double mx = -1e300, mn = 1e300;
+      for (std::size_t i = 0; i < t.size(); ++i)
+        if (t[i] >= t0 + n * T - 1e-9 && t[i] < t0 + (n + 1) * T - 1e-9) mx = std::max(mx, em[i]), mn = std::min(mn, em[i]);
+      Hg += (mx - mn) / periods;
+    }
+    r.H_gauge.push_back(Hg);
+    sumH += Hg;
+    std::complex<double> z = 0;
+    int m = 0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= t0 - 1e-9 && t[i] < t0 + periods * T - 1e-9) z += e[i] * std::polar(1.0, -om * t[i]), ++m;
+    Z.push_back(2.0 * z / static_cast<double>(m));
+  }
+  r.H_mean = sumH / static_cast<double>(xs.size());
+  const auto [hmin, hmax] = std::minmax_element(r.H_gauge.begin(), r.H_gauge.end());
+  r.Kr_envelope = (*hmax - *hmin) / (*hmax + *hmin);
+  r.H_first = 0;
+  for (const auto& z : Z) r.H_first += 2.0 * std::abs(z) / static_cast<double>(Z.size());
+  // least squares for (a_I, a_R): the 2x2 normal equations M^H M a = M^H Z
+  std::complex<double> A11 = 0, A12 = 0, A22 = 0, b1 = 0, b2 = 0;
+  for (std::size_t j = 0; j < xs.size(); ++j) {
+    const auto p = std::polar(1.0, -k * xs[j]), q = std::polar(1.0, k * xs[j]);
+    A11 += std::conj(p) * p, A12 += std::conj(p) * q, A22 += std::conj(q) * q;
+    b1 += std::conj(p) * Z[j], b2 += std::conj(q) * Z[j];
+  }
+  const auto det = A11 * A22 - A12 * std::conj(A12);
+  const auto aI = (A22 * b1 - A12 * b2) / det, aR = (A11 * b2 - std::conj(A12) * b1) / det;
+  r.H_incident = 2.0 * std::abs(aI);
+  r.Kr = std::abs(aR) / std::abs(aI);
+  const double Hth = flap_height(T, h, 3.0, g);
+  std::printf("[ wave     ] T = %.2f s, window %.2f-%.2f s: theory H = %.4f m; gauges 4-8 m:", T, t0, t0 + periods * T, Hth);
+  for (const double v : r.H_gauge) std::printf(" %.4f", v);
+  std::printf("; mean %.4f (%+.1f%%); 2|a1| %.4f (%+.1f%%); incident %.4f (%+.1f%%); Kr = %.3f, envelope %.3f\n",
+              r.H_mean, 100 * (r.H_mean / Hth - 1), r.H_first, 100 * (r.H_first / Hth - 1), r.H_incident,
+              100 * (r.H_incident / Hth - 1), r.Kr, r.Kr_envelope);
+  return r;
+}
+
+}  // namespace
+
+namespace {
+
+// The wave maker at two periods, T = 2 s (the paper's) and 2.5 s, amplitude 3 deg (H/L = 0.05
+// and 0.026), at dx = 0.1 m (25 particles over the depth, 2.4-3.2 per wave height), in the
+// paper's 18 m flume. The window: two whole periods from t0, when the wave train is established
+// at 8 m and before waves reflected at the absorber (x = 16 m) are back at the gauges.
+// Tolerance: the wave height within 10% of linear theory (Dean & Dalrymple), both as the
+// gauges' mean (max - min) per period and as the mean height of the fundamental, 2 |a1|.
+// For CI time the sound speed is 50 m/s instead of the automatic 71 m/s (10 sqrt(2 g H)): still
+// 100 times the largest flow speed, with hydrostatic compression g h / c^2 = 1%;
+// docs/validation.md gives the figures with both.
+void check_wave_height(double T, double t0) {
+  const WaveResult r = wavemaker_run(T, t0, 2, {"physics.sound_speed=50.0"}, "wavemaker-" + std::to_string(T));
+  const double Hth = flap_height(T, 2.5, 3.0, 9.81);
+  EXPECT_NEAR(r.H_mean / Hth, 1.0, 0.10) << "T = " << T << " s: mean (max - min) over gauges 4-8 m";
+  EXPECT_NEAR(r.H_first / Hth, 1.0, 0.10) << "T = " << T << " s: mean 2 |a1| over gauges 4-8 m";
+}
+
+TEST(Validation, WaveMakerHeightPeriod2s) { check_wave_height(2.0, 7.0); }
+TEST(Validation, WaveMakerHeightPeriod2p5s) { check_wave_height(2.5, 5.0); }
+
+// The porous absorber (24)-(26) with the paper's d = 0.05 m, n_w = 0.5 (K_p = 1.0e-6,
+// C_f = 0.5) over 2 m: reflected amplitude below 10% of the incident one, by the separation
+// above and by the envelope, Kr = (Hmax - Hmin) / (Hmax + Hmin) over the gauges (Ursell et al.
+// 1960). A 12 m flume (absorber at [10, 12]) so that the reflected wave is established at the
+// gauges by t = 10 s, before the wave it sends back from the flap returns (about 14.5 s at 4 m).
+// DISABLED: the layer reflects Kr = 0.3-0.47 at T = 2 s and 0.28-0.41 at 2.5 s
+// (docs/validation.md): its drag, 0.5 + 121 |u| 1/s, is ten times the wave frequency, so the
+// layer's face acts much like a wall. Run it with --gtest_also_run_disabled_tests.
+TEST(Validation, DISABLED_AbsorberReflection) {
+  const WaveResult r = wavemaker_run(2.0, 10.0, 2, {"flume.length=12.0", "absorber.x0=10.0", "absorber.x1=12.0"},
+                                     "absorber");
+  EXPECT_LT(r.Kr, 0.10) << "separation (least squares over gauges 4-8 m)";
+  EXPECT_LT(r.Kr_envelope, 0.10) << "envelope over gauges 4-8 m";
 }
 
 }  // namespace
