@@ -18,7 +18,8 @@ namespace {
 
 // SPEC 2: the inlet releases speed x width x duration (0.2 m/s x 1 m x 2 s = 0.4 m^2 in the
 // paper's cases). Rows used to be made at t = 0 and then every dx of motion, each particle
-// carrying dx^2 with the row count rounded, which released 0.486 m^2 at dx = 0.094 (+21%).
+// carrying dx^2 with the row count rounded, which released 0.486 m^2 at dx = 0.094 (+21%) and
+// 0.4175 m^2 at dx = 0.047 (+4.4%).
 // The paper's case fig4-light, in a shallow, shorter flume to keep it cheap (the inlet does not
 // depend on the depth), with the boom parked far from the inlet; the run ends after the inlet
 // closes. summary.json's `oil_released` (oil volume m/rho0 in the flume) must be within 1% of
@@ -54,7 +55,7 @@ TEST(Validation, InletReleasesTheNominalVolume) {
 // ---------- the flap wave maker and the porous absorber ----------
 
 // Linear wave-maker theory for a flap hinged on the bottom (Dean & Dalrymple, "Water Wave
-// Mechanics for Engineers and Scientists", 1991, section 6.3, eq. 6.23 with l = h):
+// Mechanics for Engineers and Scientists", 1991, chapter 6, the flap hinged at the bottom):
 //   H / S = 4 (sinh kh / kh) (kh sinh kh - cosh kh + 1) / (sinh 2kh + 2kh),
 // S the stroke at the still-water level, S = 2 h tan A for theta = A sin(2 pi t / T), and k from
 // the dispersion relation omega^2 = g k tanh kh.
