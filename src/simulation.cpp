@@ -563,7 +563,7 @@ void Simulation::inlet_hold() {
 // Oil inlet (SPEC 2): rows of particles created at y_in across the inlet width, moving down at
 // the inlet speed; never on top of another. The nominal release speed x width x duration is
 // made of n_rows rows of nx particles, each particle carrying the area sx x sy it stands for
-// (sx = width / nx, sy = speed x duration / n_rows, both within half a spacing of dx), so the
+// (sx = width / nx, sy = speed x duration / n_rows, nx and n_rows the nearest counts of dx), so the
 // released mass is rho0 x speed x width x duration exactly, whatever the rounding. A row is made
 // at t = 0 and then each time the newest row has moved sy, n_rows rows in all.
 void Simulation::inlet_emit() {
@@ -578,7 +578,7 @@ void Simulation::inlet_emit() {
   const long n_rows = std::max(1L, std::lround(stroke / dx));
   const double sy = stroke / static_cast<double>(n_rows);
   // row k is due at t = k sy / speed; the last (k = n_rows - 1) half a row interval before the end
-  if (t_ > in.duration - 0.5 * sy / in.speed) return;
+  if (started && t_ > in.duration - 0.5 * sy / in.speed) return;
   const long nx = std::max(1L, std::lround(in.width / dx));
   const double sx = in.width / static_cast<double>(nx);
   const std::size_t phase = static_cast<std::size_t>(in.phase);
