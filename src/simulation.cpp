@@ -118,7 +118,7 @@ struct PassData {
 // Pass 1: continuity (12) with delta-SPH, kernel sum (19), correction matrix, velocity gradient for (8).
 // The inner loops are written branch-free over the neighbour list so that they vectorise
 // (omp simd); the summation order is fixed by the list, not by the thread count.
-template <KernelType KT, bool KGC, bool SPS>
+template <KernelType KT, bool KGC, bool SPS, bool WS>
 static long density_pass(const PassData& d, std::vector<double>& gxx, std::vector<double>& gxy,
                          std::vector<double>& gyx, std::vector<double>& gyy) {
   const Kernel Kc(KT, d.h);
@@ -172,7 +172,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
         drho_same += same ? M[b] * ug : 0.0;
         drho_other += same ? 0.0 : Vb * ug;
         diff += same ? (rhoa - RHO[b]) * (rx * gx + ry * gy) / (r2 + eta) * Vb : 0.0;
-        ws += Kc.W(r) * Vb;
+        if constexpr (WS) ws += Kc.W(r) * Vb;
         if constexpr (KGC) {
           mxx -= Vb * rx * gx;
           mxy -= Vb * rx * gy;
@@ -200,7 +200,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
         const double uabx = vxa - VX[b], uaby = vya - VY[b];
         const double Vb = VOL[b];
         drho_other += Vb * (uabx * gx + uaby * gy);
-        ws += Kc.W(r) * Vb;
+        if constexpr (WS) ws += Kc.W(r) * Vb;
         if constexpr (KGC) {
           mxx -= Vb * rx * gx;
           mxy -= Vb * rx * gy;
@@ -217,7 +217,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
     }
     pairs += cnt;
     P.drho[a] = drho_same + rhoa * drho_other + dcoef * diff;
-    P.wsum[a] = ws + w0 * VOL[a];
+    P.wsum[a] = WS ? ws + w0 * VOL[a] : 1.0;  // the kernel sum only feeds the free-surface rule
     if constexpr (KGC) {
       const auto L = terms::correction_matrix(mxx, mxy, myy);
       P.cxx[a] = L.xx;
@@ -531,11 +531,17 @@ void Simulation::density_rates() {
   const PassData d{case_, grid_, nlist_, P_, mu_, nu_, scratch_, c0_, K_.h};
   pairs_ = with_kernel(case_.kernel, [&](auto kt) {
     constexpr KernelType KT = decltype(kt)::value;
-    const bool kgc = case_.kernel_correction, sps = case_.smagorinsky_cs > 0;
-    if (kgc && sps) return density_pass<KT, true, true>(d, gxx_, gxy_, gyx_, gyy_);
-    if (kgc) return density_pass<KT, true, false>(d, gxx_, gxy_, gyx_, gyy_);
-    if (sps) return density_pass<KT, false, true>(d, gxx_, gxy_, gyx_, gyy_);
-    return density_pass<KT, false, false>(d, gxx_, gxy_, gyx_, gyy_);
+    const bool kgc = case_.kernel_correction, sps = case_.smagorinsky_cs > 0, ws = case_.free_surface_beta > 0;
+    auto run = [&](auto k, auto sp) {
+      return ws ? density_pass<KT, decltype(k)::value, decltype(sp)::value, true>(d, gxx_, gxy_, gyx_, gyy_)
+                : density_pass<KT, decltype(k)::value, decltype(sp)::value, false>(d, gxx_, gxy_, gyx_, gyy_);
+    };
+    using T = std::true_type;
+    using F = std::false_type;
+    if (kgc && sps) return run(T{}, T{});
+    if (kgc) return run(T{}, F{});
+    if (sps) return run(F{}, T{});
+    return run(F{}, F{});
   });
   times_.interaction += omp_get_wtime() - t0;
 }
