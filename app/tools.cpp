@@ -263,6 +263,7 @@ int cmd_bench(const std::string& case_path, const std::vector<std::string>& sets
     Simulation sim(c);
     for (long i = 0; i < warmup; ++i) sim.step();
     const StepTimes t0 = sim.times();
+    const long builds0 = sim.list_builds();
     double pairs = 0;
     const auto start = std::chrono::steady_clock::now();
     for (long i = 0; i < steps; ++i) {
@@ -292,6 +293,7 @@ int cmd_bench(const std::string& case_path, const std::vector<std::string>& sets
     j["peak_bytes_per_particle"] = peak / static_cast<double>(sim.particles().size());
     j["array_bytes_per_particle"] = static_cast<double>(sim.bytes()) / static_cast<double>(sim.particles().size());
     j["simulated_time"] = sim.time();
+    j["list_builds"] = sim.list_builds() - builds0;  // neighbour-list rebuilds in the timed steps
     j["version"] = version();
     const std::string path = out.empty() ? std::string("bench.json") : out;
     write_file_atomic(path, j.dump(2) + "\n");
