@@ -4,8 +4,6 @@
 #include <fmt/format.h>
 #include <omp.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -21,6 +19,7 @@
 #include "boomsph/report.hpp"
 #include "boomsph/runner.hpp"
 #include "boomsph/simulation.hpp"
+#include "pool.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -57,43 +56,13 @@ const std::vector<PaperRun>& paper_runs() {
   return runs;
 }
 
-std::string self_exe() {
-  std::error_code ec;
-  std::string p = fs::read_symlink("/proc/self/exe", ec).string();
-  if (ec) return "boomsph";
-  const std::string deleted = " (deleted)";  // the binary was rebuilt while we run
-  if (p.size() > deleted.size() && p.compare(p.size() - deleted.size(), deleted.size(), deleted) == 0)
-    p.resize(p.size() - deleted.size());
-  return p;
-}
-
-int spawn(const std::vector<std::string>& args, const std::string& log) {
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    FILE* f = std::freopen(log.c_str(), "w", stderr);
-    (void)f;
-    if (!std::freopen("/dev/null", "w", stdout)) _exit(127);
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
 int cmd_paper(const std::string& out, const std::string& cases_dir, const std::vector<std::string>& sets, int jobs,
               const std::vector<std::string>& only, bool force) {
   if (!fs::exists(cases_dir)) {
     fmt::print(stderr, "boomsph: error: {}: the paper's case folder is missing (use --cases DIR)\n", cases_dir);
     return 2;
   }
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  if (jobs <= 0) jobs = static_cast<int>(cores);
-  const int threads = std::max(1, static_cast<int>(cores) / jobs);
+  if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   fs::create_directories(out);
   std::vector<const PaperRun*> todo;
   for (const auto& r : paper_runs())
@@ -108,76 +77,14 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
       return 2;
     }
   }
-  std::map<int, const PaperRun*> running;
-  std::map<std::string, int> status;
-  std::size_t next = 0;
+  const int threads = threads_per_job(jobs);
   fmt::print("boomsph paper: {} runs, {} at a time, {} thread(s) each, into {}\n", todo.size(), jobs, threads, out);
-  auto same_settings = [&](const std::string& dir) {
-    std::ifstream rj(dir + "/run.json");
-    if (!rj) return false;
-    try {
-      json j;
-      rj >> j;
-      return j.value("overrides", std::vector<std::string>{}) == sets;
-    } catch (const json::exception&) {
-      return false;
-    }
-  };
-  auto launch = [&](const PaperRun* r) {
-    const std::string dir = out + "/" + r->name;
-    std::vector<std::string> args;
-    if (!force && fs::exists(dir + "/checkpoint.bin") && same_settings(dir)) {
-      // a stopped run with the same settings: continue it from its checkpoint
-      args = {self_exe(), "resume", dir, "--threads", std::to_string(threads), "--no-progress"};
-      fmt::print("  {}: resuming from its checkpoint\n", r->name);
-    } else {
-      args = {self_exe(), "run", cases_dir + "/" + r->name + ".toml", "--out", dir,
-              "--threads", std::to_string(threads), "--no-progress"};
-      if (force) args.push_back("--force");
-      for (const auto& s : sets) args.insert(args.end(), {"--set", s});
-    }
-    fs::create_directories(dir);
-    const int pid = spawn(args, out + "/" + r->name + ".log");
-    running[pid] = r;
-  };
-  // a run that already finished with the same settings is kept (unless --force)
-  auto finished = [&](const PaperRun* r) {
-    if (force) return false;
-    std::ifstream sj(out + "/" + r->name + "/summary.json"), rj(out + "/" + r->name + "/run.json");
-    if (!sj || !rj) return false;
-    try {
-      json s, j;
-      sj >> s;
-      rj >> j;
-      return s.value("status", "") == "finished" && j.value("overrides", std::vector<std::string>{}) == sets;
-    } catch (const json::exception&) {
-      return false;
-    }
-  };
-  {
-    std::vector<const PaperRun*> left;
-    for (const auto* r : todo) {
-      if (finished(r)) {
-        status[r->name] = 0;
-        fmt::print("  {} already finished with these settings: kept\n", r->name);
-      } else {
-        left.push_back(r);
-      }
-    }
-    todo.swap(left);
-  }
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < jobs) launch(todo[next++]);
-    int st = 0;
-    const pid_t pid = ::wait(&st);
-    if (pid < 0) break;
-    auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    status[it->second->name] = rc;
-    fmt::print("  {} finished (exit {})\n", it->second->name, rc);
-    running.erase(it);
-  }
+  std::vector<PoolJob> pool;
+  for (const auto* r : todo)
+    pool.push_back({r->name, cases_dir + "/" + r->name + ".toml", sets, out + "/" + r->name, out + "/" + r->name + ".log"});
+  std::map<std::string, int> status;
+  const std::vector<int> rcs = run_all(pool, jobs, threads, force);
+  for (std::size_t i = 0; i < todo.size(); ++i) status[todo[i]->name] = rcs[i];
   // the tables
   json pj = json::array();
   std::string md = "# The paper's eight runs: Yang & Liu (2013) beside boomsph\n\n";
@@ -345,13 +252,15 @@ void add_tool_subcommands(CLI::App& app, int& threads) {
   g_bench->add_option("--set", o.bench_sets, "Override a case value: section.key=value");
   g_bench->add_option("--output,-o", o.bench_out, "Where to write bench.json (default: ./bench.json)");
   g_bench->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  add_sweep_subcommands(app, threads);
 }
 
 int run_tool_subcommands(CLI::App&, int threads) {
   auto& o = g_opts;
   if (g_paper && *g_paper) return cmd_paper(o.paper_out, o.paper_cases, o.paper_sets, o.paper_jobs, o.paper_only, o.paper_force);
   if (g_bench && *g_bench) return cmd_bench(o.bench_case, o.bench_sets, o.bench_steps, o.bench_warmup, threads, o.bench_out);
-  return 2;
+  const int rc = run_sweep_subcommands(threads);
+  return rc >= 0 ? rc : 2;
 }
 
 }  // namespace boomsph

@@ -1,0 +1,179 @@
+// Child-process pool for paper, sweep and critical (see pool.hpp).
+#include "pool.hpp"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "boomsph/output.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace boomsph {
+
+namespace {
+
+// The exit status of a run that ended without summary (an unstable run), with its settings.
+const char* kExitFile = "exit_status.json";
+
+int spawn(const std::vector<std::string>& args, const std::string& log) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    FILE* f = std::freopen(log.c_str(), "w", stderr);
+    (void)f;
+    if (!std::freopen("/dev/null", "w", stdout)) _exit(127);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+bool read_json(const std::string& path, json& j) {
+  std::ifstream in(path);
+  if (!in) return false;
+  try {
+    in >> j;
+    return true;
+  } catch (const json::exception&) {
+    return false;
+  }
+}
+
+bool same_settings(const PoolJob& job) {
+  json j;
+  return read_json(job.dir + "/run.json", j) && j.value("overrides", std::vector<std::string>{}) == job.sets;
+}
+
+}  // namespace
+
+std::string self_exe() {
+  std::error_code ec;
+  std::string p = fs::read_symlink("/proc/self/exe", ec).string();
+  if (ec) return "boomsph";
+  const std::string deleted = " (deleted)";  // the binary was rebuilt while we run
+  if (p.size() > deleted.size() && p.compare(p.size() - deleted.size(), deleted.size(), deleted) == 0)
+    p.resize(p.size() - deleted.size());
+  return p;
+}
+
+JobState job_state(const PoolJob& job, bool force) {
+  if (force || !same_settings(job)) return JobState::Fresh;
+  json s, e;
+  if (read_json(job.dir + "/" + kExitFile, e) && e.value("exit_status", 0) == 3 &&
+      e.value("overrides", std::vector<std::string>{}) == job.sets)
+    return JobState::Unstable;
+  if (read_json(job.dir + "/summary.json", s) && s.value("status", "") == "finished") return JobState::Finished;
+  if (fs::exists(job.dir + "/checkpoint.bin")) return JobState::Stopped;
+  return JobState::Fresh;
+}
+
+int kept_exit_status(JobState s) { return s == JobState::Unstable ? 3 : 0; }
+
+int threads_per_job(int jobs, int ranks_here) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, cores / std::max(1, jobs * std::max(1, ranks_here)));
+}
+
+void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool force, const PoolHooks& hooks) {
+  slots = std::max(1, slots);
+  std::map<pid_t, std::size_t> running;
+  bool more = true;
+  auto launch = [&](std::size_t i) {
+    const PoolJob& job = jobs[i];
+    const JobState st = job_state(job, force);
+    if (st == JobState::Finished || st == JobState::Unstable) {
+      fmt::print("  {}{}: already {} with these settings: kept\n", hooks.tag, job.name,
+                 st == JobState::Finished ? "finished" : "unstable");
+      hooks.done(i, kept_exit_status(st));
+      return;
+    }
+    std::vector<std::string> args;
+    if (st == JobState::Stopped) {
+      // a stopped run with the same settings: continue it from its checkpoint
+      args = {self_exe(), "resume", job.dir, "--threads", std::to_string(threads), "--no-progress"};
+      fmt::print("  {}{}: resuming from its checkpoint\n", hooks.tag, job.name);
+    } else {
+      args = {self_exe(), "run", job.case_path, "--out", job.dir, "--threads", std::to_string(threads), "--no-progress"};
+      if (force) args.push_back("--force");  // without it a folder holding a run with other settings is an error
+      for (const auto& s : job.sets) args.insert(args.end(), {"--set", s});
+    }
+    fs::create_directories(job.dir);
+    fs::remove(job.dir + "/" + kExitFile);
+    const std::string log = job.log.empty() ? job.dir + ".log" : job.log;
+    const int pid = spawn(args, log);
+    if (pid < 0) {
+      fmt::print(stderr, "boomsph: cannot start a process for {}\n", job.name);
+      hooks.done(i, 127);
+      return;
+    }
+    running[pid] = i;
+  };
+  auto reaped = [&](pid_t pid, int st) {
+    auto it = running.find(pid);
+    if (it == running.end()) return;
+    const std::size_t i = it->second;
+    running.erase(it);
+    const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    if (rc == 3)
+      write_file_atomic(jobs[i].dir + "/" + kExitFile, json{{"exit_status", rc}, {"overrides", jobs[i].sets}}.dump(2) + "\n");
+    fmt::print("  {}{} finished (exit {}{})\n", hooks.tag, jobs[i].name, rc, rc == 3 ? ": unstable" : "");
+    hooks.done(i, rc);
+  };
+  while (true) {
+    while (more && static_cast<int>(running.size()) < slots) {
+      const long i = hooks.next();
+      if (i < 0 || static_cast<std::size_t>(i) >= jobs.size()) {
+        more = false;
+        break;
+      }
+      launch(static_cast<std::size_t>(i));
+    }
+    if (running.empty()) {
+      if (!more) break;
+      continue;
+    }
+    int st = 0;
+    if (!hooks.idle) {
+      const pid_t pid = ::waitpid(-1, &st, 0);
+      if (pid < 0) break;
+      reaped(pid, st);
+      continue;
+    }
+    const pid_t pid = ::waitpid(-1, &st, WNOHANG);
+    if (pid < 0) break;
+    if (pid > 0) {
+      reaped(pid, st);
+      continue;
+    }
+    hooks.idle();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+std::vector<int> run_all(const std::vector<PoolJob>& jobs, int slots, int threads, bool force) {
+  std::vector<int> rc(jobs.size(), -1);
+  std::size_t next = 0;
+  PoolHooks h;
+  h.next = [&]() -> long { return next < jobs.size() ? static_cast<long>(next++) : -1L; };
+  h.done = [&](std::size_t i, int r) { rc[i] = r; };
+  run_pool(jobs, slots, threads, force, h);
+  return rc;
+}
+
+}  // namespace boomsph

@@ -1,0 +1,55 @@
+#pragma once
+// Runs of case files as child processes of this program, N at a time: a run that finished with the
+// same settings is kept, a stopped one resumes from its checkpoint, the others start afresh.
+// Shared by `boomsph paper`, `boomsph sweep` and `boomsph critical`.
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace boomsph {
+
+/// This program's path (for child processes).
+std::string self_exe();
+
+struct PoolJob {
+  std::string name;                // for messages
+  std::string case_path;
+  std::vector<std::string> sets;   // --set overrides
+  std::string dir;                 // run folder
+  std::string log;                 // child's standard error
+};
+
+/// What a run folder holds for a job with these settings.
+enum class JobState {
+  Finished,  // summary.json says finished, same settings: keep
+  Unstable,  // a recorded exit 3 with the same settings: keep (a rerun goes unstable again)
+  Stopped,   // a checkpoint with the same settings: resume
+  Fresh,     // nothing usable: run afresh
+};
+JobState job_state(const PoolJob& job, bool force);
+
+/// The exit status a kept job had (0 finished, 3 unstable).
+int kept_exit_status(JobState s);
+
+struct PoolHooks {
+  /// Next job index to run; negative: no more. Called only when a slot is free.
+  std::function<long()> next;
+  /// After each job (for kept jobs at once, with the exit status they had; 0 or 3).
+  std::function<void(std::size_t, int)> done;
+  /// Called about every 20 ms while jobs run; empty: wait blocking.
+  std::function<void()> idle;
+  /// Put before each message (e.g. "[rank 1] ").
+  std::string tag;
+};
+
+/// Run jobs[next()] `slots` at a time, each child with `threads` OpenMP threads.
+void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool force, const PoolHooks& hooks);
+
+/// run_pool over every job in order; returns the exit statuses.
+std::vector<int> run_all(const std::vector<PoolJob>& jobs, int slots, int threads, bool force);
+
+/// Child processes when `jobs` run at once on this machine: all cores shared among them.
+int threads_per_job(int jobs, int ranks_here = 1);
+
+}  // namespace boomsph

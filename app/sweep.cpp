@@ -1,0 +1,458 @@
+// `boomsph sweep` (a grid of runs, N at a time or under MPI) and `boomsph critical` (bisection on
+// the verdict for the value of one key at which the boom starts to fail).
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "boomsph/case.hpp"
+#include "boomsph/error.hpp"
+#include "boomsph/output.hpp"
+#include "boomsph/sweep.hpp"
+#include "boomsph/tools.hpp"
+#include "pool.hpp"
+
+#ifdef BOOMSPH_MPI
+#include <mpi.h>
+#endif
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace boomsph {
+
+namespace {
+
+// ---------- MPI: rank 0 hands out run indices and gathers the exit statuses ----------
+
+int env_int(const char* name, int def) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return def;
+  char* end = nullptr;
+  const long x = std::strtol(v, &end, 10);
+  return end && *end == 0 ? static_cast<int>(x) : def;
+}
+
+/// Started by mpirun (Open MPI, or a PMI launcher)?
+bool launched_by_mpi() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+}
+
+struct Ranks {
+  int rank = 0, size = 1;
+  int local_size = 1;  // ranks on this machine
+  bool mpi = false;
+};
+
+constexpr int kTagRequest = 1, kTagAssign = 2, kTagResult = 3;
+
+/// Run the jobs over all ranks; on rank 0 returns every job's exit status (elsewhere: empty).
+std::vector<int> distribute(const std::vector<PoolJob>& jobs, int slots, int threads, bool force, const Ranks& R) {
+  if (!R.mpi || R.size == 1) return run_all(jobs, slots, threads, force);
+#ifdef BOOMSPH_MPI
+  if (R.rank != 0) {
+    PoolHooks h;
+    h.next = [&]() -> long {
+      int ask = 0;
+      long idx = -1;
+      MPI_Send(&ask, 1, MPI_INT, 0, kTagRequest, MPI_COMM_WORLD);
+      MPI_Recv(&idx, 1, MPI_LONG, 0, kTagAssign, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      return idx;
+    };
+    h.done = [&](std::size_t i, int rc) {
+      int msg[2] = {static_cast<int>(i), rc};
+      MPI_Send(msg, 2, MPI_INT, 0, kTagResult, MPI_COMM_WORLD);
+    };
+    h.tag = fmt::format("[rank {}] ", R.rank);
+    run_pool(jobs, slots, threads, force, h);
+    return {};
+  }
+  std::vector<int> rc(jobs.size(), -1);
+  std::size_t next = 0;
+  int workers_done = 0;
+  long outstanding = 0;  // handed to other ranks, no result yet
+  auto take = [&]() -> long { return next < jobs.size() ? static_cast<long>(next++) : -1L; };
+  auto serve = [&] {
+    int flag = 0;
+    MPI_Status st;
+    while (MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st) == MPI_SUCCESS && flag) {
+      if (st.MPI_TAG == kTagRequest) {
+        int ask = 0;
+        MPI_Recv(&ask, 1, MPI_INT, st.MPI_SOURCE, kTagRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        const long idx = take();
+        if (idx >= 0) ++outstanding;
+        else ++workers_done;
+        MPI_Send(&idx, 1, MPI_LONG, st.MPI_SOURCE, kTagAssign, MPI_COMM_WORLD);
+      } else {
+        int msg[2] = {0, 0};
+        MPI_Recv(msg, 2, MPI_INT, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (msg[0] >= 0 && static_cast<std::size_t>(msg[0]) < rc.size()) rc[static_cast<std::size_t>(msg[0])] = msg[1];
+        --outstanding;
+      }
+    }
+  };
+  PoolHooks h;
+  h.next = take;
+  h.done = [&](std::size_t i, int r) { rc[i] = r; };
+  h.idle = serve;
+  h.tag = "[rank 0] ";
+  run_pool(jobs, slots, threads, force, h);
+  while (workers_done < R.size - 1 || outstanding > 0) {
+    serve();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return rc;
+#else
+  return run_all(jobs, slots, threads, force);
+#endif
+}
+
+// ---------- sweep ----------
+
+struct SweepOpts {
+  std::string case_path, out;
+  std::vector<std::string> vary, sets;
+  int jobs = 0;
+  bool force = false;
+};
+
+struct CriticalOpts {
+  std::string case_path, out, param;
+  std::vector<std::string> sets;
+  double lo = 0, hi = 0, tol = 0.02;
+  int jobs = 1;
+  bool force = false;
+};
+
+SweepOpts g_sweep;
+CriticalOpts g_crit;
+CLI::App* g_sweep_cmd = nullptr;
+CLI::App* g_crit_cmd = nullptr;
+
+std::string joined(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (const auto& x : v) {
+    if (!s.empty()) s += sep;
+    s += x;
+  }
+  return s;
+}
+
+int cmd_sweep(const SweepOpts& o, int threads_opt) {
+  std::vector<VaryKey> keys;
+  std::vector<std::vector<std::string>> grid;
+  std::vector<PoolJob> jobs;
+  std::vector<double> thresholds;
+  try {
+    for (const auto& v : o.vary) keys.push_back(parse_vary(v));
+    {
+      std::set<std::string> seen;
+      for (const auto& k : keys)
+        if (!seen.insert(k.key).second) throw CaseError(fmt::format("--vary: key '{}' given twice", k.key));
+    }
+    grid = sweep_grid(keys);
+    if (grid.size() > 100000) throw CaseError(fmt::format("--vary: {} runs is too many", grid.size()));
+    std::vector<std::string> names;
+    for (const auto& k : keys) names.push_back(k.key);
+    // every run's case is loaded first: a bad key or value fails before anything runs
+    for (const auto& values : grid) {
+      PoolJob j;
+      j.name = sweep_run_name(names, values);
+      j.case_path = o.case_path;
+      j.sets = o.sets;
+      for (std::size_t i = 0; i < keys.size(); ++i) j.sets.push_back(keys[i].key + "=" + values[i]);
+      j.dir = o.out + "/runs/" + j.name;
+      j.log = j.dir + ".log";
+      thresholds.push_back(load_case(o.case_path, j.sets).failure.threshold);
+      jobs.push_back(std::move(j));
+    }
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "boomsph: error: {}\n", e.what());
+    return 2;
+  }
+  Ranks R;
+  const bool by_mpi = launched_by_mpi();
+#ifdef BOOMSPH_MPI
+  if (by_mpi) {
+    MPI_Init(nullptr, nullptr);
+    MPI_Comm_rank(MPI_COMM_WORLD, &R.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &R.size);
+    R.mpi = true;
+    R.local_size = std::max(1, env_int("OMPI_COMM_WORLD_LOCAL_SIZE", 1));
+  }
+#else
+  if (by_mpi && env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1)) > 1) {
+    // this boomsph has no MPI: rank 0 runs the whole sweep, the others leave
+    const int rank = env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", 0));
+    if (rank != 0) return 0;
+    fmt::print("boomsph sweep: built without MPI; rank 0 runs the whole sweep\n");
+  }
+#endif
+  const int slots = o.jobs > 0 ? o.jobs : (R.mpi && R.size > 1 ? 1 : threads_per_job(1));
+  const int threads = threads_opt > 0 ? threads_opt : threads_per_job(slots, R.mpi ? R.local_size : 1);
+  if (R.rank == 0) {
+    fs::create_directories(o.out + "/runs");
+    fmt::print("boomsph sweep: {} runs of {}, {} at a time{}, {} thread(s) each, into {}\n", jobs.size(), o.case_path,
+               slots, R.mpi && R.size > 1 ? fmt::format(" on each of {} ranks", R.size) : std::string(), threads, o.out);
+  }
+#ifdef BOOMSPH_MPI
+  if (R.mpi) MPI_Barrier(MPI_COMM_WORLD);  // the runs folder exists before any rank writes into it
+#endif
+  const std::vector<int> rcs = distribute(jobs, slots, threads, o.force, R);
+  int ret = 0;
+  if (R.rank == 0) {
+    std::vector<RunOutcome> rows;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      RunOutcome r = read_run_outcome(jobs[i].dir, rcs[i], thresholds[i]);
+      r.values = grid[i];
+      rows.push_back(r);
+      if (r.status != "finished" && r.status != "unstable") ret = 1;
+    }
+    try {
+      write_file_atomic(o.out + "/sweep.csv", sweep_csv(keys, rows));
+      json sj;
+      sj["case"] = fs::absolute(o.case_path).string();
+      sj["overrides"] = o.sets;
+      json kv = json::array();
+      for (const auto& k : keys) kv.push_back({{"key", k.key}, {"values", k.values}});
+      sj["vary"] = kv;
+      sj["ranks"] = R.size;
+      write_file_atomic(o.out + "/sweep.json", sj.dump(2) + "\n");
+      if (keys.size() <= 2) {
+        std::string title = fs::path(o.case_path).stem().string() + ": failure envelope";
+        if (!o.sets.empty()) {
+          title += "\n--set ";
+          title += joined(o.sets, " --set ");
+        }
+        write_envelope_png(keys, rows, thresholds.empty() ? 0.05 : thresholds.front(), title, o.out + "/envelope.png");
+      }
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "boomsph: file error: {}\n", e.what());
+      ret = 4;
+    }
+    int failed = 0, unstable = 0, other = 0;
+    for (const auto& r : rows) {
+      failed += r.failed;
+      unstable += r.status == "unstable";
+      other += r.status != "finished" && r.status != "unstable";
+    }
+    fmt::print("boomsph sweep: {} runs: {} failed, {} unstable, {} without a result -> {}/sweep.csv{}\n", rows.size(),
+               failed, unstable, other, o.out, keys.size() <= 2 ? fmt::format(", {}/envelope.png", o.out) : std::string());
+  }
+#ifdef BOOMSPH_MPI
+  if (R.mpi) {
+    // wait for the others without spinning (a blocking collective would busy-poll a core)
+    MPI_Request req;
+    MPI_Ibarrier(MPI_COMM_WORLD, &req);
+    int flag = 0;
+    while (MPI_Test(&req, &flag, MPI_STATUS_IGNORE) == MPI_SUCCESS && !flag)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    MPI_Finalize();
+  }
+#endif
+  return ret;
+}
+
+// ---------- critical ----------
+
+json outcome_json(const RunOutcome& r, double value) {
+  json j;
+  j["value"] = value;
+  j["run"] = "runs/" + r.name;
+  j["status"] = r.status;
+  j["exit_status"] = r.exit_status;
+  j["verdict"] = r.verdict() > 0 ? "failed" : r.verdict() == 0 ? "contained" : "undecided";
+  j["escaped_fraction"] = std::isfinite(r.escaped_fraction) ? json(r.escaped_fraction) : json(nullptr);
+  j["failure_mode"] = r.modes;
+  j["wall_seconds"] = std::isfinite(r.wall_seconds) ? json(r.wall_seconds) : json(nullptr);
+  return j;
+}
+
+int cmd_critical(const CriticalOpts& o, int threads_opt) {
+  Case base;
+  try {
+    if (!(o.lo < o.hi)) throw CaseError("--lo must be below --hi");
+    if (!(o.tol > 0)) throw CaseError("--tol must be positive");
+    if (o.param.find('.') == std::string::npos) throw CaseError("--param must be section.key (e.g. boom.speed)");
+    base = load_case(o.case_path, o.sets);
+    for (double v : {o.lo, o.hi}) {
+      auto s = o.sets;
+      s.push_back(o.param + "=" + sweep_value_text(v));
+      load_case(o.case_path, s);
+    }
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "boomsph: error: {}\n", e.what());
+    return 2;
+  }
+  const int slots = std::max(1, o.jobs);
+  const int threads = threads_opt > 0 ? threads_opt : threads_per_job(slots);
+  fs::create_directories(o.out + "/runs");
+  fmt::print("boomsph critical: {} of {} in [{}, {}] to {}, {} run(s) at a time, {} thread(s) each, into {}\n", o.param,
+             o.case_path, o.lo, o.hi, o.tol, slots, threads, o.out);
+  std::map<std::string, std::pair<double, RunOutcome>> done;  // by value text
+  auto evaluate = [&](const std::vector<double>& values) {
+    std::vector<PoolJob> jobs;
+    std::vector<double> vals;
+    for (double v : values) {
+      const std::string t = sweep_value_text(v);
+      if (done.count(t)) continue;
+      PoolJob j;
+      j.name = sweep_run_name({o.param}, {t});
+      j.case_path = o.case_path;
+      j.sets = o.sets;
+      j.sets.push_back(o.param + "=" + t);
+      j.dir = o.out + "/runs/" + j.name;
+      j.log = j.dir + ".log";
+      jobs.push_back(j);
+      vals.push_back(std::stod(t));
+    }
+    const std::vector<int> rcs = run_all(jobs, slots, threads, o.force);
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      RunOutcome r = read_run_outcome(jobs[i].dir, rcs[i], base.failure.threshold);
+      r.values = {sweep_value_text(vals[i])};
+      fmt::print("    {} = {}: {}{}\n", o.param, r.values[0],
+                 r.verdict() > 0 ? "failed" : r.verdict() == 0 ? "contained" : "undecided",
+                 r.status == "finished" ? std::string() : " (" + r.status + ")");
+      done[r.values[0]] = {vals[i], r};
+    }
+  };
+  auto verdict = [&](double v) { return done.at(sweep_value_text(v)).second.verdict(); };
+  double lo = std::stod(sweep_value_text(o.lo)), hi = std::stod(sweep_value_text(o.hi));
+  std::string note;
+  bool converged = false, monotone = true;
+  evaluate({lo, hi});
+  if (verdict(lo) != 0 || verdict(hi) != 1) {
+    note = fmt::format("no bracket: {} = {} is {}, {} = {} is {} (need contained at --lo and failed at --hi)", o.param,
+                       sweep_value_text(lo), verdict(lo) > 0 ? "failed" : verdict(lo) == 0 ? "contained" : "undecided",
+                       o.param, sweep_value_text(hi),
+                       verdict(hi) > 0 ? "failed" : verdict(hi) == 0 ? "contained" : "undecided");
+  } else {
+    while (hi - lo > o.tol * (1 + 1e-9)) {
+      // `slots` points spaced evenly inside the bracket (plain bisection for one job)
+      std::vector<double> pts;
+      for (int k = 1; k <= slots; ++k) pts.push_back(std::stod(sweep_value_text(lo + (hi - lo) * k / (slots + 1))));
+      evaluate(pts);
+      double new_hi = hi;
+      bool undecided = false;
+      for (double p : pts) {
+        const int v = verdict(p);
+        if (v < 0 && !undecided) {
+          undecided = true;
+          const RunOutcome& r = done.at(sweep_value_text(p)).second;
+          note = fmt::format("{} = {} has no verdict (status {}, exit {}{}): stopped; the bracket is the last one found",
+                             o.param, sweep_value_text(p), r.status, r.exit_status,
+                             r.status == "unstable" ? ", unstable before any oil escaped" : "");
+        }
+        if (v == 1) {
+          new_hi = p;
+          break;
+        }
+      }
+      if (undecided) break;
+      double new_lo = lo;
+      for (double p : pts)
+        if (p < new_hi && verdict(p) == 0) new_lo = std::max(new_lo, p);
+      for (double p : pts)
+        if (p > new_hi && verdict(p) == 0) monotone = false;
+      if (new_hi == hi && new_lo == lo) break;  // cannot happen with a decided verdict everywhere
+      lo = new_lo, hi = new_hi;
+      fmt::print("  bracket [{}, {}]\n", sweep_value_text(lo), sweep_value_text(hi));
+    }
+    converged = note.empty() && hi - lo <= o.tol * (1 + 1e-9);
+  }
+  json j;
+  j["param"] = o.param;
+  j["case"] = fs::absolute(o.case_path).string();
+  j["overrides"] = o.sets;
+  j["tol"] = o.tol;
+  j["converged"] = converged;
+  const double crit = 0.5 * (lo + hi);
+  j["critical_value"] = converged ? json(crit) : json(nullptr);
+  if (done.count(sweep_value_text(lo)) && done.count(sweep_value_text(hi)))
+    j["bracket"] = json::array({outcome_json(done.at(sweep_value_text(lo)).second, lo),
+                                outcome_json(done.at(sweep_value_text(hi)).second, hi)});
+  const double speed = o.param == "boom.speed" ? crit : base.boom.speed;
+  const double fr = densimetric_froude(base, speed);
+  j["froude"] = converged && std::isfinite(fr) ? json(fr) : json(nullptr);
+  j["froude_speed"] = speed;
+  j["boom_draft"] = boom_draft(base);
+  {
+    const int w = base.phase_index("water"), oi = base.phase_index("oil");
+    j["rho_water"] = w >= 0 ? json(base.phases[static_cast<std::size_t>(w)].rho0) : json(nullptr);
+    j["rho_oil"] = oi >= 0 ? json(base.phases[static_cast<std::size_t>(oi)].rho0) : json(nullptr);
+  }
+  j["monotone"] = monotone;
+  if (!note.empty()) j["note"] = note;
+  json runs = json::array();
+  std::vector<std::pair<double, RunOutcome>> all;
+  for (const auto& [t, vr] : done) all.push_back(vr);
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [v, r] : all) runs.push_back(outcome_json(r, v));
+  j["runs"] = runs;
+  try {
+    write_file_atomic(o.out + "/critical.json", j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "boomsph: file error: {}\n", e.what());
+    return 4;
+  }
+  if (converged)
+    fmt::print("boomsph critical: {} = {} (contained at {}, failed at {}), densimetric Froude number {:.3g} -> {}/critical.json\n",
+               o.param, sweep_value_text(crit), sweep_value_text(lo), sweep_value_text(hi), fr, o.out);
+  else
+    fmt::print("boomsph critical: not found: {} -> {}/critical.json\n", note.empty() ? "bracket not narrowed" : note, o.out);
+  return converged ? 0 : 1;
+}
+
+}  // namespace
+
+void add_sweep_subcommands(CLI::App& app, int& threads) {
+  auto& s = g_sweep;
+  g_sweep_cmd = app.add_subcommand(
+      "sweep",
+      "Run a case over a grid of values, N at a time (or over MPI ranks under mpirun); writes sweep.csv and envelope.png");
+  g_sweep_cmd->add_option("case", s.case_path, "Case file")->required()->check(CLI::ExistingFile);
+  g_sweep_cmd->add_option("--vary", s.vary, "A key and its values: key=v1,v2,... or key=lo:hi:step (repeatable)")
+      ->required();
+  g_sweep_cmd->add_option("--set", s.sets, "Override a value in every run: section.key=value");
+  g_sweep_cmd->add_option("--jobs", s.jobs, "Runs at once (per MPI rank; default: one per core, 1 under mpirun)")
+      ->check(CLI::Range(1, 1024));
+  g_sweep_cmd->add_option("--out,-o", s.out, "Output folder (runs/, sweep.csv, envelope.png)")->required();
+  g_sweep_cmd->add_flag("--force", s.force,
+                        "Run every point afresh (default: keep finished runs, resume stopped ones from checkpoints)");
+  g_sweep_cmd->add_option("--threads", threads, "OpenMP threads per run (default: the cores shared among the runs)")
+      ->check(CLI::Range(1, 1024));
+  g_sweep_cmd->footer(
+      "Example: boomsph sweep cases/paper/fig5-u07.toml --vary boom.speed=0.3:0.7:0.1 --vary boom.skirt_angle=-30,0,30 "
+      "--jobs 2 --out sweep-u07\nUnder MPI: mpirun -np K boomsph sweep ... (rank 0 hands out the runs and writes the "
+      "table; DIR must be on a file system every rank sees).");
+  auto& c = g_crit;
+  g_crit_cmd = app.add_subcommand(
+      "critical", "Find by bisection the value of one key (e.g. boom.speed) at which the boom starts to fail");
+  g_crit_cmd->add_option("case", c.case_path, "Case file")->required()->check(CLI::ExistingFile);
+  g_crit_cmd->add_option("--param", c.param, "The key to vary (e.g. boom.speed)")->required();
+  g_crit_cmd->add_option("--lo", c.lo, "A value at which the boom contains the oil")->required();
+  g_crit_cmd->add_option("--hi", c.hi, "A value at which it fails")->required();
+  g_crit_cmd->add_option("--tol", c.tol, "Stop when the bracket is this narrow (default 0.02)");
+  g_crit_cmd->add_option("--set", c.sets, "Override a value in every run: section.key=value");
+  g_crit_cmd->add_option("--jobs", c.jobs, "Runs at once: that many points inside the bracket per round (default 1)")
+      ->check(CLI::Range(1, 1024));
+  g_crit_cmd->add_option("--out,-o", c.out, "Output folder (runs/, critical.json)")->required();
+  g_crit_cmd->add_flag("--force", c.force, "Rerun every point (default: reuse finished runs)");
+  g_crit_cmd->add_option("--threads", threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
+}
+
+int run_sweep_subcommands(int threads) {
+  if (g_sweep_cmd && *g_sweep_cmd) return cmd_sweep(g_sweep, threads);
+  if (g_crit_cmd && *g_crit_cmd) return cmd_critical(g_crit, threads);
+  return -1;
+}
+
+}  // namespace boomsph

@@ -1,0 +1,67 @@
+#pragma once
+// Parameter sweeps and critical values: the grid of runs, one run's outcome, sweep.csv, the
+// failure-envelope picture, and the boom's draft and densimetric Froude number.
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace boomsph {
+
+struct Case;
+
+/// One --vary option: a case key and the values it takes (as text, passed on as --set key=value).
+struct VaryKey {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+/// Parse "key=v1,v2,..." or "key=lo:hi:step" (hi included within step/1000). Throws CaseError.
+VaryKey parse_vary(const std::string& spec);
+
+/// Every combination of the values, the last key varying fastest.
+std::vector<std::vector<std::string>> sweep_grid(const std::vector<VaryKey>& keys);
+
+/// Folder name of a run: "key_value__key_value" with characters outside [A-Za-z0-9._+-] as '-'.
+std::string sweep_run_name(const std::vector<std::string>& keys, const std::vector<std::string>& values);
+
+/// A number as the text sweeps and `critical` use for it (shortest of %.6g).
+std::string sweep_value_text(double v);
+
+/// What became of one run.
+struct RunOutcome {
+  std::string name;                 // folder under DIR/runs
+  std::vector<std::string> values;  // the varied values
+  // "finished", "unstable" (exit 3), "interrupted", "error" (another non-zero exit) or "missing"
+  std::string status = "missing";
+  int exit_status = -1;
+  double escaped_fraction = std::numeric_limits<double>::quiet_NaN();
+  bool failed = false;              // the run's verdict (for an unstable run: escaped fraction above the threshold)
+  std::vector<std::string> modes;
+  double wall_seconds = std::numeric_limits<double>::quiet_NaN();
+  double failure_time = std::numeric_limits<double>::quiet_NaN();
+  /// For bisection: +1 failed, 0 contained, -1 undecided (unstable without escape, or no result)
+  int verdict() const;
+};
+
+/// Read a run folder: summary.json when the run finished, else the last timeseries.csv row.
+/// `exit_status` is the run's exit status (-1: unknown); `threshold` the case's failure.threshold.
+RunOutcome read_run_outcome(const std::string& dir, int exit_status, double threshold);
+
+/// sweep.csv: one row a run.
+std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOutcome>& runs);
+
+/// The failure envelope as a PNG: for one or two varied keys, one cell a run, coloured by escaped
+/// fraction and marked with the failure modes. Throws IoError if it cannot be written, CaseError for
+/// more than two keys.
+void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunOutcome>& runs, double threshold,
+                        const std::string& title, const std::string& path);
+
+/// The boom's draft D: depth of its lowest point (the skirt's tip) below the still waterline at the
+/// start. 0 when the case has no boom.
+double boom_draft(const Case& c);
+
+/// U / sqrt(g D (1 - rho_oil/rho_water)) with the case's phases "water" and "oil" (or the inlet's
+/// phase); NaN when the case lacks them or the oil is not lighter than water.
+double densimetric_froude(const Case& c, double speed);
+
+}  // namespace boomsph

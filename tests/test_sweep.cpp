@@ -1,0 +1,177 @@
+// Sweeps: --vary parsing, the grid, run outcomes, sweep.csv, the envelope picture, draft and Froude number.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "boomsph/case.hpp"
+#include "boomsph/error.hpp"
+#include "boomsph/sweep.hpp"
+
+namespace fs = std::filesystem;
+using namespace boomsph;
+
+namespace {
+
+struct TempDir {
+  std::string path;
+  explicit TempDir(const std::string& tag) {
+    std::string t = (fs::temp_directory_path() / ("boomsph-" + tag + "-XXXXXX")).string();
+    if (!::mkdtemp(t.data())) ADD_FAILURE() << "mkdtemp failed";
+    path = t;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+void put(const std::string& path, const std::string& text) {
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path) << text;
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(Sweep, VaryList) {
+  const VaryKey k = parse_vary("boom.speed=0.3, 0.5,0.7");
+  EXPECT_EQ(k.key, "boom.speed");
+  EXPECT_EQ(k.values, (std::vector<std::string>{"0.3", "0.5", "0.7"}));
+}
+
+TEST(Sweep, VaryRangeIncludesTheEnd) {
+  // 0.1 + 2 * 0.1 is 0.30000000000000004: the end is still in, written as 0.3
+  EXPECT_EQ(parse_vary("boom.speed=0.1:0.3:0.1").values, (std::vector<std::string>{"0.1", "0.2", "0.3"}));
+  EXPECT_EQ(parse_vary("boom.skirt_angle=-30:30:30").values, (std::vector<std::string>{"-30", "0", "30"}));
+  EXPECT_EQ(parse_vary("boom.speed=0.2:0.5:0.2").values, (std::vector<std::string>{"0.2", "0.4"}));
+  EXPECT_EQ(parse_vary("a.b=1:1:1").values, (std::vector<std::string>{"1"}));
+}
+
+TEST(Sweep, VaryRejectsNonsense) {
+  for (const char* bad : {"boom.speed", "=1,2", "speed=1,2", "boom.speed=", "boom.speed=1,,2", "boom.speed=1:0:0.1",
+                          "boom.speed=0:1:0", "boom.speed=0:1:-1", "boom.speed=a:1:0.1", "boom.speed=0:1",
+                          "boom.speed=0:1e9:1e-3"})
+    EXPECT_THROW(parse_vary(bad), CaseError) << bad;
+}
+
+TEST(Sweep, GridLastKeyFastest) {
+  const auto g = sweep_grid({{"a.x", {"1", "2"}}, {"b.y", {"p", "q", "r"}}});
+  ASSERT_EQ(g.size(), 6u);
+  EXPECT_EQ(g[0], (std::vector<std::string>{"1", "p"}));
+  EXPECT_EQ(g[2], (std::vector<std::string>{"1", "r"}));
+  EXPECT_EQ(g[3], (std::vector<std::string>{"2", "p"}));
+  EXPECT_TRUE(sweep_grid({}).empty());
+}
+
+TEST(Sweep, RunNamesAreSafeAndDistinct) {
+  EXPECT_EQ(sweep_run_name({"boom.speed", "boom.skirt_angle"}, {"0.5", "-10"}), "boom.speed_0.5__boom.skirt_angle_-10");
+  EXPECT_EQ(sweep_run_name({"output.pictures"}, {"[1, 2]"}), "output.pictures_-1--2-");
+  EXPECT_NE(sweep_run_name({"a.b"}, {"1"}), sweep_run_name({"a.b"}, {"10"}));
+}
+
+TEST(Sweep, FinishedRunOutcome) {
+  TempDir t("sweep-out");
+  put(t.path + "/r/summary.json",
+      R"({"status":"finished","oil_escaped_fraction":0.12,"failed":true,"failure_mode":["drainage","entrainment"],
+          "failure_time":7.5,"wall_seconds":42.0})");
+  const RunOutcome o = read_run_outcome(t.path + "/r", 0, 0.05);
+  EXPECT_EQ(o.status, "finished");
+  EXPECT_DOUBLE_EQ(o.escaped_fraction, 0.12);
+  EXPECT_TRUE(o.failed);
+  EXPECT_EQ(o.verdict(), 1);
+  EXPECT_EQ(o.modes.size(), 2u);
+  EXPECT_DOUBLE_EQ(o.wall_seconds, 42.0);
+  EXPECT_DOUBLE_EQ(o.failure_time, 7.5);
+}
+
+TEST(Sweep, UnstableRunTakesTheLastRow) {
+  TempDir t("sweep-unstable");
+  const std::string head = "t,step,dt,kinetic_energy,fluid_particles,oil_released,oil_not_released,oil_contained,"
+                           "oil_escaped,oil_escaped_fraction,oil_mass_error\n";
+  put(t.path + "/a/timeseries.csv", head + "0,0,0,0,10,1,0,1,0,0,0\n1,5,0,0,10,1,0,0.9,0.1,0.1,0\n");
+  put(t.path + "/b/timeseries.csv", head + "0,0,0,0,10,1,0,1,0,0,0\n1,5,0,0,10,1,0,0.99,0.01,0.01,0\n");
+  const RunOutcome a = read_run_outcome(t.path + "/a", 3, 0.05), b = read_run_outcome(t.path + "/b", 3, 0.05);
+  EXPECT_EQ(a.status, "unstable");
+  EXPECT_DOUBLE_EQ(a.escaped_fraction, 0.1);
+  EXPECT_TRUE(a.failed);
+  EXPECT_EQ(a.verdict(), 1);  // oil had escaped: counts as failed
+  EXPECT_EQ(b.status, "unstable");
+  EXPECT_FALSE(b.failed);
+  EXPECT_EQ(b.verdict(), -1);  // unstable before the oil escaped: no verdict
+  const RunOutcome m = read_run_outcome(t.path + "/none", -1, 0.05);
+  EXPECT_EQ(m.status, "missing");
+  EXPECT_EQ(m.verdict(), -1);
+  EXPECT_EQ(read_run_outcome(t.path + "/a", 143, 0.05).status, "interrupted");
+}
+
+TEST(Sweep, CsvHasOneRowARunAndQuotes) {
+  RunOutcome a;
+  a.name = "x_1";
+  a.values = {"1", "a,b"};
+  a.status = "finished";
+  a.exit_status = 0;
+  a.escaped_fraction = 0.25;
+  a.failed = true;
+  a.modes = {"drainage", "planing"};
+  a.wall_seconds = 3;
+  RunOutcome b;
+  b.name = "x_2";
+  b.values = {"2", "c"};
+  b.status = "unstable";
+  b.exit_status = 3;
+  const std::string csv = sweep_csv({{"a.x", {"1", "2"}}, {"b.y", {"a,b", "c"}}}, {a, b});
+  std::stringstream ss(csv);
+  std::string l0, l1, l2, l3;
+  std::getline(ss, l0), std::getline(ss, l1), std::getline(ss, l2);
+  EXPECT_FALSE(std::getline(ss, l3));
+  EXPECT_EQ(l0, "run,a.x,b.y,status,exit_status,escaped_fraction,failed,failure_modes,failure_time,wall_seconds");
+  EXPECT_EQ(l1, "x_1,1,\"a,b\",finished,0,0.250000,true,drainage;planing,,3.0");
+  EXPECT_EQ(l2, "x_2,2,c,unstable,3,,,,,");
+}
+
+TEST(Sweep, EnvelopePicture) {
+  TempDir t("sweep-png");
+  std::vector<VaryKey> keys = {{"boom.speed", {"0.3", "0.5", "0.7"}}, {"boom.skirt_angle", {"0", "10"}}};
+  std::vector<RunOutcome> runs;
+  for (const auto& v : sweep_grid(keys)) {
+    RunOutcome r;
+    r.values = v;
+    r.status = v[0] == "0.5" && v[1] == "10" ? "unstable" : "finished";
+    r.escaped_fraction = v[0] == "0.7" ? 0.3 : 0.0;
+    r.failed = v[0] == "0.7";
+    if (r.failed) r.modes = {"drainage"};
+    runs.push_back(r);
+  }
+  write_envelope_png(keys, runs, 0.05, "test\n--set a.b=1", t.path + "/e.png");
+  const std::string png = slurp(t.path + "/e.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_THROW(write_envelope_png({keys[0], keys[1], keys[1]}, runs, 0.05, "x", t.path + "/f.png"), CaseError);
+  EXPECT_FALSE(fs::exists(t.path + "/f.png"));
+}
+
+TEST(Sweep, DraftAndFroudeNumber) {
+  const std::string dir = std::string(BOOMSPH_SOURCE_DIR) + "/cases/paper/";
+  // heavy oil, skirt 0°: D = 0.40/2 + 0.75 = 0.95 m below the waterline
+  const Case heavy = load_case(dir + "fig5-u07.toml");
+  EXPECT_NEAR(boom_draft(heavy), 0.95, 1e-12);
+  EXPECT_NEAR(densimetric_froude(heavy, 0.36), 0.36 / std::sqrt(9.81 * 0.95 * (1 - 995.0 / 1000.0)), 1e-12);
+  // light oil, skirt 10°: the tip rises by 0.75 (1 - cos 10°)
+  const Case light = load_case(dir + "fig4-light.toml");
+  const double D = 0.2 + 0.75 * std::cos(10.0 * M_PI / 180.0);
+  EXPECT_NEAR(boom_draft(light), D, 1e-12);
+  EXPECT_NEAR(densimetric_froude(light, 0.5), 0.5 / std::sqrt(9.81 * D * 0.15), 1e-12);
+  // no oil lighter than water: no Froude number
+  const Case same = load_case(dir + "fig4-light.toml", {"phases.1.rho0=1000"});
+  EXPECT_TRUE(std::isnan(densimetric_froude(same, 0.5)));
+}

@@ -1,0 +1,202 @@
+// `boomsph sweep` and `boomsph critical` on a tiny flume (dx = 0.2 m, 2 s, a short skirt that fails by
+// splash-over at high speed): the grid, sweep.csv, the envelope, keep-and-resume, an unstable run as
+// a row, the bisection, and the same sweep under mpirun -np 2.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string src(const std::string& rel) { return std::string(BOOMSPH_SOURCE_DIR) + "/" + rel; }
+std::string tmp(const std::string& n) {
+  const auto d = fs::temp_directory_path() / ("boomsph-sweep-" + n + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d.string();
+}
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+/// Run a command line; its standard output and error go to `log`. Returns the exit status.
+int sh(const std::string& cmd, const std::string& log) {
+  const int rc = std::system(("OMP_WAIT_POLICY=passive " + cmd + " > " + log + " 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 255;
+}
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+const std::string kCase = src("cases/paper/fig4-light.toml");
+const std::string kTiny = " --set resolution.dx=0.2 --set time.end=2 --set output.pictures=[] --set output.snapshots=false "
+                          "--set boom.x0=10 --set boom.skirt_length=0.2 --set failure.transient=0.5";
+const std::vector<std::string> kTinySets = {"resolution.dx=0.2", "time.end=2", "output.pictures=[]", "output.snapshots=false",
+                                            "boom.x0=10", "boom.skirt_length=0.2", "failure.transient=0.5"};
+
+using Table = std::vector<std::map<std::string, std::string>>;
+Table read_table(const std::string& path) {
+  Table t;
+  std::ifstream in(path);
+  std::string line, f;
+  std::vector<std::string> head;
+  if (!std::getline(in, line)) return t;
+  std::stringstream hs(line);
+  while (std::getline(hs, f, ',')) head.push_back(f);
+  while (std::getline(in, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream ss(line);
+    for (const auto& h : head) {
+      if (!std::getline(ss, f, ',')) f.clear();
+      row[h] = f;
+    }
+    t.push_back(row);
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST(Sweep, GridTableEnvelopeKeepAndResume) {
+  const std::string d = tmp("grid"), log = d + ".log";
+  // one point of the grid stopped early, as by SIGTERM, with exactly the settings the sweep gives it
+  std::string stopped = std::string(BOOMSPH_EXE) + " --threads 1 run " + kCase + " --out " + d +
+                        "/runs/boom.speed_1.5__boom.skirt_angle_0 --no-progress --stop-after-steps 40";
+  for (const auto& s : kTinySets) stopped += " --set " + s;
+  stopped += " --set boom.speed=1.5 --set boom.skirt_angle=0";
+  ASSERT_EQ(sh(stopped, log), 143);
+  const std::string sweep = std::string(BOOMSPH_EXE) + " --threads 1 sweep " + kCase +
+                            " --vary boom.speed=1.0,1.5 --vary boom.skirt_angle=0:10:10 --jobs 2 --out " + d + kTiny;
+  ASSERT_EQ(sh(sweep, log), 0) << slurp(log);
+  const std::string out1 = slurp(log);
+  EXPECT_EQ(count(out1, "boom.speed_1.5__boom.skirt_angle_0: resuming from its checkpoint"), 1) << out1;
+  const Table t = read_table(d + "/sweep.csv");
+  ASSERT_EQ(t.size(), 4u);
+  const std::vector<std::pair<std::string, std::string>> grid = {{"1.0", "0"}, {"1.0", "10"}, {"1.5", "0"}, {"1.5", "10"}};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(t[i].at("boom.speed"), grid[i].first);
+    EXPECT_EQ(t[i].at("boom.skirt_angle"), grid[i].second);
+    EXPECT_EQ(t[i].at("status"), "finished");
+    const double ef = std::stod(t[i].at("escaped_fraction"));
+    EXPECT_GE(ef, 0.0);
+    EXPECT_LE(ef, 1.0);
+    EXPECT_GT(std::stod(t[i].at("wall_seconds")), 0.0);
+    // the table agrees with the run's own summary
+    std::ifstream sj(d + "/runs/" + t[i].at("run") + "/summary.json");
+    const auto s = nlohmann::json::parse(sj);
+    EXPECT_EQ(t[i].at("failed"), s["failed"].get<bool>() ? "true" : "false");
+    EXPECT_NEAR(ef, s["oil_escaped_fraction"].get<double>(), 1e-6);
+  }
+  // the fast short-skirted boom loses oil over the float, the slow one keeps it (at skirt 10°)
+  EXPECT_EQ(t[3].at("failed"), "true");
+  EXPECT_NE(t[3].at("failure_modes"), "");
+  EXPECT_EQ(t[1].at("failed"), "false");
+  const std::string png = slurp(d + "/envelope.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // again: every run is kept, the table is the same
+  const std::string csv1 = slurp(d + "/sweep.csv");
+  ASSERT_EQ(sh(sweep, log), 0);
+  EXPECT_EQ(count(slurp(log), "already finished with these settings: kept"), 4) << slurp(log);
+  EXPECT_EQ(slurp(d + "/sweep.csv"), csv1);
+  fs::remove_all(d);
+  fs::remove(log);
+}
+
+TEST(Sweep, UnstableRunIsARow) {
+  // a time-step floor above the CFL step: the run stops unstable (exit 3) at once
+  const std::string d = tmp("unstable"), log = d + ".log";
+  const std::string sweep = std::string(BOOMSPH_EXE) + " --threads 1 sweep " + kCase +
+                            " --vary time.dt_min=1e-9,0.01 --jobs 2 --out " + d + kTiny + " --set time.end=0.2";
+  ASSERT_EQ(sh(sweep, log), 0) << slurp(log);
+  const Table t = read_table(d + "/sweep.csv");
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].at("status"), "finished");
+  EXPECT_EQ(t[0].at("exit_status"), "0");
+  EXPECT_EQ(t[1].at("status"), "unstable");
+  EXPECT_EQ(t[1].at("exit_status"), "3");
+  EXPECT_EQ(t[1].at("failed"), "false");  // no oil had escaped
+  // kept on a rerun: it would only go unstable again
+  ASSERT_EQ(sh(sweep, log), 0);
+  EXPECT_EQ(count(slurp(log), "already unstable with these settings: kept"), 1) << slurp(log);
+  // a bad key fails before anything runs
+  EXPECT_EQ(sh(std::string(BOOMSPH_EXE) + " sweep " + kCase + " --vary boom.nonsense=1,2 --out " + d + "-bad", log), 2);
+  EXPECT_FALSE(fs::exists(d + "-bad"));
+  EXPECT_EQ(sh(std::string(BOOMSPH_EXE) + " sweep " + kCase + " --vary boom.speed=1:0:1 --out " + d + "-bad", log), 2);
+  fs::remove_all(d);
+  fs::remove(log);
+}
+
+TEST(Sweep, CriticalSpeedByBisection) {
+  const std::string d = tmp("critical"), log = d + ".log";
+  const std::string cmd = std::string(BOOMSPH_EXE) + " --threads 1 critical " + kCase +
+                          " --param boom.speed --lo 1.0 --hi 1.5 --tol 0.3 --jobs 2 --out " + d + kTiny;
+  ASSERT_EQ(sh(cmd, log), 0) << slurp(log);
+  std::ifstream in(d + "/critical.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["param"], "boom.speed");
+  EXPECT_TRUE(j["converged"].get<bool>());
+  const auto& b = j["bracket"];
+  ASSERT_EQ(b.size(), 2u);
+  const double lo = b[0]["value"].get<double>(), hi = b[1]["value"].get<double>(), crit = j["critical_value"].get<double>();
+  EXPECT_EQ(b[0]["verdict"], "contained");
+  EXPECT_EQ(b[1]["verdict"], "failed");
+  EXPECT_GE(lo, 1.0);
+  EXPECT_LE(hi, 1.5);
+  EXPECT_LE(hi - lo, 0.3 + 1e-9);
+  EXPECT_GT(crit, lo);
+  EXPECT_LT(crit, hi);
+  EXPECT_TRUE(fs::exists(d + "/" + b[0]["run"].get<std::string>() + "/summary.json"));
+  EXPECT_TRUE(fs::exists(d + "/" + b[1]["run"].get<std::string>() + "/summary.json"));
+  // U / sqrt(g D (1 - rho_oil / rho_water)), D the skirt tip's depth: 0.2 + 0.2 cos 10°
+  const double D = 0.2 + 0.2 * std::cos(10.0 * M_PI / 180.0);
+  EXPECT_NEAR(j["froude"].get<double>(), crit / std::sqrt(9.81 * D * (1 - 850.0 / 1000.0)), 1e-9);
+  // again: every finished run is reused, nothing runs, the same answer
+  ASSERT_EQ(sh(cmd, log), 0) << slurp(log);
+  const std::string again = slurp(log);
+  EXPECT_EQ(count(again, "already finished with these settings: kept"), static_cast<int>(j["runs"].size())) << again;
+  EXPECT_EQ(count(again, " finished (exit"), 0) << again;
+  std::ifstream in2(d + "/critical.json");
+  const auto j2 = nlohmann::json::parse(in2);
+  EXPECT_EQ(j2["critical_value"], j["critical_value"]);
+  EXPECT_EQ(j2["runs"], j["runs"]);
+  fs::remove_all(d);
+  fs::remove(log);
+}
+
+TEST(Sweep, UnderMpirun) {
+#if !BOOMSPH_HAVE_MPI
+  GTEST_SKIP() << "boomsph was built without MPI (install libopenmpi-dev and reconfigure)";
+#else
+  const std::string d = tmp("mpi"), log = d + ".log";
+  const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -np 2 " + std::string(BOOMSPH_EXE) +
+                          " --threads 1 sweep " + kCase + " --vary boom.speed=1.0,1.5 --out " + d + kTiny;
+  ASSERT_EQ(sh(cmd, log), 0) << slurp(log);
+  const std::string out = slurp(log);
+  // rank 0 hands out the two runs: each rank takes one
+  EXPECT_EQ(count(out, "[rank 0] boom.speed_"), 1) << out;
+  EXPECT_EQ(count(out, "[rank 1] boom.speed_"), 1) << out;
+  EXPECT_EQ(count(out, "boomsph sweep: 2 runs:"), 1) << out;  // one table, from rank 0
+  const Table t = read_table(d + "/sweep.csv");
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].at("status"), "finished");
+  EXPECT_EQ(t[1].at("status"), "finished");
+  EXPECT_EQ(t[0].at("failed"), "false");
+  EXPECT_EQ(t[1].at("failed"), "true");
+  fs::remove_all(d);
+  fs::remove(log);
+#endif
+}
