@@ -6,6 +6,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -60,7 +63,12 @@ bool same_settings(const PoolJob& job) {
   return read_json(job.dir + "/run.json", j) && j.value("overrides", std::vector<std::string>{}) == job.sets;
 }
 
+std::atomic<int> g_stop{0};
+extern "C" void on_stop_signal(int sig) { g_stop.store(sig); }
+
 }  // namespace
+
+int pool_stop_signal() { return g_stop.load(); }
 
 std::string self_exe() {
   std::error_code ec;
@@ -93,7 +101,13 @@ int threads_per_job(int jobs, int ranks_here) {
 void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool force, const PoolHooks& hooks) {
   slots = std::max(1, slots);
   std::map<pid_t, std::size_t> running;
-  bool more = true;
+  bool more = true, forwarded = false;
+  // no SA_RESTART: a signal interrupts waitpid
+  struct sigaction sa {}, old_int {}, old_term {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
   auto launch = [&](std::size_t i) {
     const PoolJob& job = jobs[i];
     const JobState st = job_state(job, force);
@@ -132,10 +146,27 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
     const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
     if (rc == 3)
       write_file_atomic(jobs[i].dir + "/" + kExitFile, json{{"exit_status", rc}, {"overrides", jobs[i].sets}}.dump(2) + "\n");
-    fmt::print("  {}{} finished (exit {}{})\n", hooks.tag, jobs[i].name, rc, rc == 3 ? ": unstable" : "");
+    const std::string how = rc == 0                ? std::string("finished")
+                            : rc == 3              ? std::string("went unstable (exit 3)")
+                            : rc == 130 || rc == 143 ? fmt::format("stopped (exit {}; it resumes from its checkpoint)", rc)
+                                                   : fmt::format("failed (exit {}; see {})", rc, jobs[i].log.empty() ? jobs[i].dir + ".log" : jobs[i].log);
+    fmt::print("  {}{} {}\n", hooks.tag, jobs[i].name, how);
     hooks.done(i, rc);
   };
   while (true) {
+    if (const int sig = g_stop.load(); sig != 0) {
+      if (!forwarded) {
+        for (const auto& [pid, i] : running) ::kill(pid, SIGTERM);  // they write a checkpoint and stop
+        forwarded = true;
+        fmt::print(stderr, "boomsph: signal {}: stopping the runs (each writes a checkpoint); run the same command "
+                           "again to resume\n", sig);
+      }
+      while (more) {  // what has not started is reported as stopped
+        const long i = hooks.next();
+        if (i < 0 || static_cast<std::size_t>(i) >= jobs.size()) more = false;
+        else hooks.done(static_cast<std::size_t>(i), 128 + sig);
+      }
+    }
     while (more && static_cast<int>(running.size()) < slots) {
       const long i = hooks.next();
       if (i < 0 || static_cast<std::size_t>(i) >= jobs.size()) {
@@ -151,6 +182,7 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
     int st = 0;
     if (!hooks.idle) {
       const pid_t pid = ::waitpid(-1, &st, 0);
+      if (pid < 0 && errno == EINTR) continue;
       if (pid < 0) break;
       reaped(pid, st);
       continue;
@@ -164,6 +196,8 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
     hooks.idle();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
 }
 
 std::vector<int> run_all(const std::vector<PoolJob>& jobs, int slots, int threads, bool force) {

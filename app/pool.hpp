@@ -44,7 +44,12 @@ struct PoolHooks {
 };
 
 /// Run jobs[next()] `slots` at a time, each child with `threads` OpenMP threads.
+/// SIGINT or SIGTERM stops it: the running children get SIGTERM (they checkpoint), the jobs not
+/// started yet are done() with 128 + the signal, and pool_stop_signal() says which signal came.
 void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool force, const PoolHooks& hooks);
+
+/// The signal that stopped a pool (0: none).
+int pool_stop_signal();
 
 /// run_pool over every job in order; returns the exit statuses.
 std::vector<int> run_all(const std::vector<PoolJob>& jobs, int slots, int threads, bool force);

@@ -79,7 +79,7 @@ std::vector<int> distribute(const std::vector<PoolJob>& jobs, int slots, int thr
   std::size_t next = 0;
   int workers_done = 0;
   long outstanding = 0;  // handed to other ranks, no result yet
-  auto take = [&]() -> long { return next < jobs.size() ? static_cast<long>(next++) : -1L; };
+  auto take = [&]() -> long { return next < jobs.size() && !pool_stop_signal() ? static_cast<long>(next++) : -1L; };
   auto serve = [&] {
     int flag = 0;
     MPI_Status st;
@@ -247,6 +247,7 @@ int cmd_sweep(const SweepOpts& o, int threads_opt) {
     fmt::print("boomsph sweep: {} runs: {} failed, {} unstable, {} without a result -> {}/sweep.csv{}\n", rows.size(),
                failed, unstable, other, o.out, keys.size() <= 2 ? fmt::format(", {}/envelope.png", o.out) : std::string());
   }
+  if (pool_stop_signal()) ret = 128 + pool_stop_signal();
 #ifdef BOOMSPH_MPI
   if (R.mpi) {
     // wait for the others without spinning (a blocking collective would busy-poll a core)
@@ -335,7 +336,7 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
                        o.param, sweep_value_text(hi),
                        verdict(hi) > 0 ? "failed" : verdict(hi) == 0 ? "contained" : "undecided");
   } else {
-    while (hi - lo > o.tol * (1 + 1e-9)) {
+    while (hi - lo > o.tol * (1 + 1e-9) && !pool_stop_signal()) {
       // `slots` points spaced evenly inside the bracket (plain bisection for one job)
       std::vector<double> pts;
       for (int k = 1; k <= slots; ++k) pts.push_back(std::stod(sweep_value_text(lo + (hi - lo) * k / (slots + 1))));
@@ -408,6 +409,7 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
                o.param, sweep_value_text(crit), sweep_value_text(lo), sweep_value_text(hi), fr, o.out);
   else
     fmt::print("boomsph critical: not found: {} -> {}/critical.json\n", note.empty() ? "bracket not narrowed" : note, o.out);
+  if (pool_stop_signal()) return 128 + pool_stop_signal();
   return converged ? 0 : 1;
 }
 

@@ -32,7 +32,7 @@ std::string slurp(const std::string& p) {
 }
 /// Run a command line; its standard output and error go to `log`. Returns the exit status.
 int sh(const std::string& cmd, const std::string& log) {
-  const int rc = std::system(("OMP_WAIT_POLICY=passive " + cmd + " > " + log + " 2>&1").c_str());
+  const int rc = std::system(("export OMP_WAIT_POLICY=passive; " + cmd + " > " + log + " 2>&1").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 255;
 }
 int count(const std::string& text, const std::string& what) {
@@ -140,6 +140,23 @@ TEST(Sweep, UnstableRunIsARow) {
   fs::remove(log);
 }
 
+TEST(Sweep, SigtermStopsTheRunsWithCheckpoints) {
+  const std::string d = tmp("stop"), log = d + ".log";
+  const std::string sweep = std::string(BOOMSPH_EXE) + " --threads 1 sweep " + kCase +
+                            " --vary boom.speed=1.0,1.5 --jobs 1 --out " + d + kTiny + " --set time.end=20";
+  // the sweep itself gets SIGTERM (long before its first run could end): its running child checkpoints, the run not started is reported
+  const int rc = sh("(" + sweep + " & p=$!; sleep 2; kill -TERM $p; wait $p)", log);
+  EXPECT_EQ(rc, 143) << slurp(log);
+  const Table t = read_table(d + "/sweep.csv");
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].at("status"), "interrupted");
+  EXPECT_EQ(t[1].at("status"), "interrupted");
+  EXPECT_TRUE(fs::exists(d + "/runs/boom.speed_1.0/checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(d + "/runs/boom.speed_1.5"));
+  fs::remove_all(d);
+  fs::remove(log);
+}
+
 TEST(Sweep, CriticalSpeedByBisection) {
   const std::string d = tmp("critical"), log = d + ".log";
   const std::string cmd = std::string(BOOMSPH_EXE) + " --threads 1 critical " + kCase +
@@ -168,7 +185,7 @@ TEST(Sweep, CriticalSpeedByBisection) {
   ASSERT_EQ(sh(cmd, log), 0) << slurp(log);
   const std::string again = slurp(log);
   EXPECT_EQ(count(again, "already finished with these settings: kept"), static_cast<int>(j["runs"].size())) << again;
-  EXPECT_EQ(count(again, " finished (exit"), 0) << again;
+  EXPECT_EQ(count(again, " finished\n"), 0) << again;
   std::ifstream in2(d + "/critical.json");
   const auto j2 = nlohmann::json::parse(in2);
   EXPECT_EQ(j2["critical_value"], j["critical_value"]);
