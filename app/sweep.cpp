@@ -449,6 +449,12 @@ void add_sweep_subcommands(CLI::App& app, int& threads) {
   g_crit_cmd->add_option("--out,-o", c.out, "Output folder (runs/, critical.json)")->required();
   g_crit_cmd->add_flag("--force", c.force, "Rerun every point (default: reuse finished runs)");
   g_crit_cmd->add_option("--threads", threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
+  g_crit_cmd->footer(
+      "Example: boomsph critical cases/paper/fig4-light.toml --param boom.speed --lo 0.1 --hi 1.0 --tol 0.02 --out crit-light\n"
+      "Writes DIR/critical.json: param, critical_value, bracket (the last contained and the first failed value with their "
+      "runs), froude (U/sqrt(g D (1 - rho_oil/rho_water)), D the skirt tip's depth). An unstable run (exit 3) counts as "
+      "failed when more than failure.threshold of the oil had escaped, else it has no verdict and the bisection stops. "
+      "See docs/critical-speed.md.");
 }
 
 int run_sweep_subcommands(int threads) {
