@@ -293,6 +293,11 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
     fmt::print(stderr, "boomsph: error: {}\n", e.what());
     return 2;
   }
+  if (launched_by_mpi() && env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1)) > 1) {
+    // the bisection is sequential: under mpirun rank 0 runs it (use --jobs for more runs at once)
+    if (env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", 0)) != 0) return 0;
+    fmt::print("boomsph critical: under mpirun rank 0 runs the bisection; the other ranks leave\n");
+  }
   const int slots = std::max(1, o.jobs);
   const int threads = threads_opt > 0 ? threads_opt : threads_per_job(slots);
   fs::create_directories(o.out + "/runs");
