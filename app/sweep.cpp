@@ -271,6 +271,8 @@ json outcome_json(const RunOutcome& r, double value) {
   j["status"] = r.status;
   j["exit_status"] = r.exit_status;
   j["verdict"] = r.verdict() > 0 ? "failed" : r.verdict() == 0 ? "contained" : "undecided";
+  j["verdict_words"] = r.verdict_words();
+  j["oil_reached_boom"] = r.contact;
   j["escaped_fraction"] = std::isfinite(r.escaped_fraction) ? json(r.escaped_fraction) : json(nullptr);
   j["failure_mode"] = r.modes;
   j["wall_seconds"] = std::isfinite(r.wall_seconds) ? json(r.wall_seconds) : json(nullptr);
@@ -324,9 +326,7 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       RunOutcome r = read_run_outcome(jobs[i].dir, rcs[i], base.failure.threshold);
       r.values = {sweep_value_text(vals[i])};
-      fmt::print("    {} = {}: {}{}\n", o.param, r.values[0],
-                 r.verdict() > 0 ? "failed" : r.verdict() == 0 ? "contained" : "undecided",
-                 r.status == "finished" ? std::string() : " (" + r.status + ")");
+      fmt::print("    {} = {}: {}\n", o.param, r.values[0], r.verdict_words());
       done[r.values[0]] = {vals[i], r};
     }
   };
@@ -336,10 +336,9 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
   bool converged = false, monotone = true;
   evaluate({lo, hi});
   if (verdict(lo) != 0 || verdict(hi) != 1) {
-    note = fmt::format("no bracket: {} = {} is {}, {} = {} is {} (need contained at --lo and failed at --hi)", o.param,
-                       sweep_value_text(lo), verdict(lo) > 0 ? "failed" : verdict(lo) == 0 ? "contained" : "undecided",
-                       o.param, sweep_value_text(hi),
-                       verdict(hi) > 0 ? "failed" : verdict(hi) == 0 ? "contained" : "undecided");
+    auto words = [&](double v) { return done.at(sweep_value_text(v)).second.verdict_words(); };
+    note = fmt::format("no bracket: at {} = {}: {}; at {} = {}: {} (need contained at --lo and failed at --hi)", o.param,
+                       sweep_value_text(lo), words(lo), o.param, sweep_value_text(hi), words(hi));
   } else {
     while (hi - lo > o.tol * (1 + 1e-9) && !pool_stop_signal()) {
       // `slots` points spaced evenly inside the bracket (plain bisection for one job)
@@ -353,9 +352,8 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
         if (v < 0 && !undecided) {
           undecided = true;
           const RunOutcome& r = done.at(sweep_value_text(p)).second;
-          note = fmt::format("{} = {} has no verdict (status {}, exit {}{}): stopped; the bracket is the last one found",
-                             o.param, sweep_value_text(p), r.status, r.exit_status,
-                             r.status == "unstable" ? ", unstable before any oil escaped" : "");
+          note = fmt::format("{} = {}: {} (status {}, exit {}): stopped; the bracket is the last one found", o.param,
+                             sweep_value_text(p), r.verdict_words(), r.status, r.exit_status);
         }
         if (v == 1) {
           new_hi = p;

@@ -131,9 +131,20 @@ std::string sweep_run_name(const std::vector<std::string>& keys, const std::vect
 }
 
 int RunOutcome::verdict() const {
-  if (status == "finished") return failed ? 1 : 0;
+  if (status == "finished") return failed ? 1 : contact ? 0 : -1;
   if (status == "unstable" && failed) return 1;
   return -1;
+}
+
+std::string RunOutcome::verdict_words() const {
+  switch (verdict()) {
+    case 1: return status == "unstable" ? "failed (unstable after the oil escaped)" : "failed";
+    case 0: return "contained";
+    default: break;
+  }
+  if (status == "finished") return "no verdict: the oil never reached the boom (raise time.end or start the boom nearer)";
+  if (status == "unstable") return "no verdict: unstable before the oil escaped";
+  return "no verdict: " + status;
 }
 
 RunOutcome read_run_outcome(const std::string& dir, int exit_status, double threshold) {
@@ -160,6 +171,7 @@ RunOutcome read_run_outcome(const std::string& dir, int exit_status, double thre
     o.modes = s.value("failure_mode", std::vector<std::string>{});
     o.wall_seconds = s.value("wall_seconds", o.wall_seconds);
     if (s.contains("failure_time") && s["failure_time"].is_number()) o.failure_time = s["failure_time"].get<double>();
+    o.contact = !s.contains("transient_end") || !s["transient_end"].is_null();
     return o;
   }
   if (exit_status == 3) o.status = "unstable";
@@ -191,6 +203,7 @@ RunOutcome read_run_outcome(const std::string& dir, int exit_status, double thre
     }
   }
   o.failed = std::isfinite(o.escaped_fraction) && o.escaped_fraction > threshold;
+  o.contact = o.failed || (have && s.contains("transient_end") && !s["transient_end"].is_null());
   return o;
 }
 
@@ -200,7 +213,7 @@ std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOut
     s += ',';
     s += csv_field(k.key);
   }
-  s += ",status,exit_status,escaped_fraction,failed,failure_modes,failure_time,wall_seconds\n";
+  s += ",status,exit_status,escaped_fraction,failed,oil_reached_boom,failure_modes,failure_time,wall_seconds\n";
   for (const auto& r : runs) {
     s += csv_field(r.name);
     for (std::size_t i = 0; i < keys.size(); ++i) {
@@ -213,9 +226,9 @@ std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOut
       modes += m;
     }
     const bool known = r.status == "finished" || (r.status == "unstable" && std::isfinite(r.escaped_fraction));
-    s += fmt::format(",{},{},{},{},{},{},{}\n", r.status, r.exit_status, num(r.escaped_fraction, "{:.6f}"),
-                     known ? (r.failed ? "true" : "false") : "", csv_field(modes), num(r.failure_time, "{:.4g}"),
-                     num(r.wall_seconds, "{:.1f}"));
+    s += fmt::format(",{},{},{},{},{},{},{},{}\n", r.status, r.exit_status, num(r.escaped_fraction, "{:.6f}"),
+                     known ? (r.failed ? "true" : "false") : "", known ? (r.contact ? "true" : "false") : "",
+                     csv_field(modes), num(r.failure_time, "{:.4g}"), num(r.wall_seconds, "{:.1f}"));
   }
   return s;
 }
@@ -330,7 +343,7 @@ void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunO
           for (const auto& m : r->modes) mark += mode_letter(m);
           if (mark.empty()) mark = "F";
         } else {
-          mark = "ok";
+          mark = r->contact ? "ok" : "n/c";
         }
       } else if (r->status == "unstable") {
         mark = r->failed ? "F×" : "×";
@@ -389,7 +402,7 @@ void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunO
   for (int k = 0; k <= 4; ++k)
     text_at(cr, fmt::format("{:.0f}%", 100 * threshold * k), bx + bw * k / 4.0, by + 24);
   text_at(cr, "escaped fraction of the released oil (threshold: yellow)", bx, by + 42, 0.0);
-  text_at(cr, "ok contained · E entrainment · D drainage · C critical accumulation · S splash-over · P planing", bx,
+  text_at(cr, "ok contained · n/c the oil never reached the boom · E entrainment · D drainage · C critical accumulation · S splash-over · P planing", bx,
           by + 62, 0.0);
   text_at(cr, "× unstable run (F×: oil had escaped) · … stopped · — no result · heavy frame: failed", bx, by + 80, 0.0);
   cairo_surface_flush(surf);

@@ -83,7 +83,7 @@ TEST(Sweep, FinishedRunOutcome) {
   TempDir t("sweep-out");
   put(t.path + "/r/summary.json",
       R"({"status":"finished","oil_escaped_fraction":0.12,"failed":true,"failure_mode":["drainage","entrainment"],
-          "failure_time":7.5,"wall_seconds":42.0})");
+          "failure_time":7.5,"wall_seconds":42.0,"transient_end":3.0})");
   const RunOutcome o = read_run_outcome(t.path + "/r", 0, 0.05);
   EXPECT_EQ(o.status, "finished");
   EXPECT_DOUBLE_EQ(o.escaped_fraction, 0.12);
@@ -92,6 +92,21 @@ TEST(Sweep, FinishedRunOutcome) {
   EXPECT_EQ(o.modes.size(), 2u);
   EXPECT_DOUBLE_EQ(o.wall_seconds, 42.0);
   EXPECT_DOUBLE_EQ(o.failure_time, 7.5);
+}
+
+TEST(Sweep, NoVerdictWhereTheOilNeverReachedTheBoom) {
+  TempDir t("sweep-contact");
+  put(t.path + "/far/summary.json",
+      R"({"status":"finished","oil_escaped_fraction":0,"failed":false,"failure_mode":[],"transient_end":null})");
+  put(t.path + "/near/summary.json",
+      R"({"status":"finished","oil_escaped_fraction":0.01,"failed":false,"failure_mode":[],"transient_end":4.5})");
+  const RunOutcome far = read_run_outcome(t.path + "/far", 0, 0.05), near = read_run_outcome(t.path + "/near", 0, 0.05);
+  EXPECT_FALSE(far.contact);
+  EXPECT_EQ(far.verdict(), -1);
+  EXPECT_NE(far.verdict_words().find("never reached"), std::string::npos);
+  EXPECT_TRUE(near.contact);
+  EXPECT_EQ(near.verdict(), 0);
+  EXPECT_EQ(near.verdict_words(), "contained");
 }
 
 TEST(Sweep, UnstableRunTakesTheLastRow) {
@@ -134,9 +149,10 @@ TEST(Sweep, CsvHasOneRowARunAndQuotes) {
   std::string l0, l1, l2, l3;
   std::getline(ss, l0), std::getline(ss, l1), std::getline(ss, l2);
   EXPECT_FALSE(std::getline(ss, l3));
-  EXPECT_EQ(l0, "run,a.x,b.y,status,exit_status,escaped_fraction,failed,failure_modes,failure_time,wall_seconds");
-  EXPECT_EQ(l1, "x_1,1,\"a,b\",finished,0,0.250000,true,drainage;planing,,3.0");
-  EXPECT_EQ(l2, "x_2,2,c,unstable,3,,,,,");
+  EXPECT_EQ(l0, "run,a.x,b.y,status,exit_status,escaped_fraction,failed,oil_reached_boom,failure_modes,failure_time,"
+                "wall_seconds");
+  EXPECT_EQ(l1, "x_1,1,\"a,b\",finished,0,0.250000,true,true,drainage;planing,,3.0");
+  EXPECT_EQ(l2, "x_2,2,c,unstable,3,,,,,,");
 }
 
 TEST(Sweep, EnvelopePicture) {

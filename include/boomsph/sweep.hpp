@@ -39,8 +39,14 @@ struct RunOutcome {
   std::vector<std::string> modes;
   double wall_seconds = std::numeric_limits<double>::quiet_NaN();
   double failure_time = std::numeric_limits<double>::quiet_NaN();
-  /// For bisection: +1 failed, 0 contained, -1 undecided (unstable without escape, or no result)
+  /// The oil reached the boom (summary.json's transient_end is set); a run where it never did
+  /// says nothing about containment.
+  bool contact = true;
+  /// For bisection: +1 failed, 0 contained, -1 undecided (unstable without escape, the oil never
+  /// reached the boom, or no result)
   int verdict() const;
+  /// "failed", "contained", or why there is no verdict
+  std::string verdict_words() const;
 };
 
 /// Read a run folder: summary.json when the run finished, else the last timeseries.csv row.
