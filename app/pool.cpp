@@ -101,6 +101,7 @@ int threads_per_job(int jobs, int ranks_here) {
 void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool force, const PoolHooks& hooks) {
   slots = std::max(1, slots);
   std::map<pid_t, std::size_t> running;
+  std::map<pid_t, std::chrono::steady_clock::time_point> started;
   bool more = true, forwarded = false;
   // no SA_RESTART: a signal interrupts waitpid
   struct sigaction sa {}, old_int {}, old_term {};
@@ -137,15 +138,19 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
       return;
     }
     running[pid] = i;
+    started[pid] = std::chrono::steady_clock::now();
   };
   auto reaped = [&](pid_t pid, int st) {
     auto it = running.find(pid);
     if (it == running.end()) return;
     const std::size_t i = it->second;
     running.erase(it);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[pid]).count();
+    started.erase(pid);
     const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    if (rc == 3)
-      write_file_atomic(jobs[i].dir + "/" + kExitFile, json{{"exit_status", rc}, {"overrides", jobs[i].sets}}.dump(2) + "\n");
+    if (rc == 3)  // no summary.json: the exit status and the time it took are kept here
+      write_file_atomic(jobs[i].dir + "/" + kExitFile,
+                        json{{"exit_status", rc}, {"overrides", jobs[i].sets}, {"wall_seconds", wall}}.dump(2) + "\n");
     const std::string how = rc == 0                ? std::string("finished")
                             : rc == 3              ? std::string("went unstable (exit 3)")
                             : rc == 130 || rc == 143 ? fmt::format("stopped (exit {}; it resumes from its checkpoint)", rc)

@@ -179,6 +179,15 @@ RunOutcome read_run_outcome(const std::string& dir, int exit_status, double thre
   else if (exit_status > 0) o.status = "error";
   else if (have) o.status = s.value("status", "missing");
   if (have) o.wall_seconds = s.value("wall_seconds", o.wall_seconds);
+  if (exit_status == 3) {  // the sweep's record of an unstable run (app/pool.cpp)
+    std::ifstream ej(dir + "/exit_status.json");
+    json e;
+    try {
+      if (ej && (ej >> e, e.contains("wall_seconds")) && e["wall_seconds"].is_number())
+        o.wall_seconds = e["wall_seconds"].get<double>();
+    } catch (const json::exception&) {
+    }
+  }
   // the last row of the time series tells how much oil had escaped when the run stopped
   std::ifstream csv(dir + "/timeseries.csv");
   std::string head, line, last;

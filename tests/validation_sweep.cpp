@@ -129,6 +129,7 @@ TEST(Sweep, UnstableRunIsARow) {
   EXPECT_EQ(t[1].at("status"), "unstable");
   EXPECT_EQ(t[1].at("exit_status"), "3");
   EXPECT_EQ(t[1].at("failed"), "false");  // no oil had escaped
+  EXPECT_NE(t[1].at("wall_seconds"), "");  // timed by the sweep: the run wrote no summary
   // kept on a rerun: it would only go unstable again
   ASSERT_EQ(sh(sweep, log), 0);
   EXPECT_EQ(count(slurp(log), "already unstable with these settings: kept"), 1) << slurp(log);
