@@ -116,8 +116,8 @@ struct PassData {
 };
 
 // Pass 1: continuity (12) with delta-SPH, kernel sum (19), correction matrix, velocity gradient for (8).
-// The inner loops are written branch-free over the neighbour list so that they vectorise
-// (omp simd); the summation order is fixed by the list, not by the thread count.
+// The inner loops run over the neighbour list in its order, so the summation order is fixed
+// by the list, not by the thread count.
 template <KernelType KT, bool KGC, bool SPS, bool WS>
 static long density_pass(const PassData& d, std::vector<double>& gxx, std::vector<double>& gxy,
                          std::vector<double>& gyx, std::vector<double>& gyy) {
@@ -154,9 +154,22 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
     long cnt = 0;
     const std::uint32_t* const jb = nl.begin(a);
     const long nf = nl.split(a) - jb, nall = nl.end(a) - jb;
+    // what every neighbour, fluid or solid, adds to the correction matrix and the velocity gradient
+    auto moments = [&](double Vb, double rx, double ry, double gx, double gy, double uabx, double uaby) {
+      if constexpr (KGC) {
+        mxx -= Vb * rx * gx;
+        mxy -= Vb * rx * gy;
+        myy -= Vb * ry * gy;
+      }
+      if constexpr (SPS) {
+        dudx -= Vb * uabx * gx;
+        dudy -= Vb * uabx * gy;
+        dvdx -= Vb * uaby * gx;
+        dvdy -= Vb * uaby * gy;
+      }
+    };
     // fluid neighbours: (12) with m_b for the same phase and rho_a V_b for the other
     // (terms::continuity); delta-SPH within the phase (terms::density_diffusion)
-// (scalar loop: gathers make the vector form slower here)
     for (long k = 0; k < nf; ++k) {
       const std::uint32_t b = jb[k];
       const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
@@ -173,22 +186,11 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
         drho_other += same ? 0.0 : Vb * ug;
         diff += same ? (rhoa - RHO[b]) * (rx * gx + ry * gy) / (r2 + eta) * Vb : 0.0;
         if constexpr (WS) ws += Kc.W(r) * Vb;
-        if constexpr (KGC) {
-          mxx -= Vb * rx * gx;
-          mxy -= Vb * rx * gy;
-          myy -= Vb * ry * gy;
-        }
-        if constexpr (SPS) {
-          dudx -= Vb * uabx * gx;
-          dudy -= Vb * uabx * gy;
-          dvdx -= Vb * uaby * gx;
-          dvdy -= Vb * uaby * gy;
-        }
+        moments(Vb, rx, ry, gx, gy, uabx, uaby);
         ++cnt;
       }
     }
     // wall and body neighbours count as "other phase" neighbours carrying the wall's velocity
-// (scalar)
     for (long k = nf; k < nall; ++k) {
       const std::uint32_t b = jb[k];
       const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
@@ -201,17 +203,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
         const double Vb = VOL[b];
         drho_other += Vb * (uabx * gx + uaby * gy);
         if constexpr (WS) ws += Kc.W(r) * Vb;
-        if constexpr (KGC) {
-          mxx -= Vb * rx * gx;
-          mxy -= Vb * rx * gy;
-          myy -= Vb * ry * gy;
-        }
-        if constexpr (SPS) {
-          dudx -= Vb * uabx * gx;
-          dudy -= Vb * uabx * gy;
-          dvdx -= Vb * uaby * gx;
-          dvdy -= Vb * uaby * gy;
-        }
+        moments(Vb, rx, ry, gx, gy, uabx, uaby);
         ++cnt;
       }
     }
