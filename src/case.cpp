@@ -389,6 +389,11 @@ Case build(const toml::table& root, const std::string& file) {
     c.dt_min = s.positive("dt_min", 1e-9);
     c.dt_max = s.positive("dt_max", 1e-2);
     c.max_steps = s.integer("max_steps", 0, 0, 1000000000000L);
+    const std::string scheme = s.str("scheme", "position_verlet");
+    if (scheme == "position_verlet") c.scheme = Case::Scheme::PositionVerlet;
+    else if (scheme == "verlet") c.scheme = Case::Scheme::Verlet;
+    else s.fail("scheme", fmt::format("must be \"position_verlet\" or \"verlet\" (got \"{}\")", scheme));
+    c.verlet_steps = s.integer("verlet_steps", 40, 1, 1000000);
     if (c.dt_min > c.dt_max) s.fail("dt_min", fmt::format("must be <= time.dt_max (got {} > {})", c.dt_min, c.dt_max));
     if (c.t_end / c.output_interval > kMaxOutputs)
       s.fail("output_interval", fmt::format("{} s over end = {} s asks for {:.3g} outputs (at most {:g}); raise it",
@@ -590,6 +595,15 @@ Case build(const toml::table& root, const std::string& file) {
   top.finish();
   if (c.fluids.empty() && !c.flume.enabled)
     top.fail_section("no fluid: add a [[fluid]] region or a [flume]");
+  if (c.scheme == Case::Scheme::Verlet) {
+    // the fused pass has no correction matrix or velocity gradient, and bodies and the inlet
+    // belong to the kick-drift-kick steps of the default scheme
+    const char* why = c.kernel_correction   ? "physics.kernel_correction = true (set it false)"
+                      : c.smagorinsky_cs > 0 ? "the Smagorinsky stress (set physics.smagorinsky_cs = 0)"
+                      : c.flume.enabled      ? "a [flume] (its flap, boom and inlet)"
+                                             : nullptr;
+    if (why) top.sub("time").fail("scheme", fmt::format("\"verlet\" does not support {}; use \"position_verlet\"", why));
+  }
   if (c.output_interval > c.t_end) c.output_interval = c.t_end;
   return c;
 }

@@ -6,6 +6,7 @@ namespace boomsph {
 
 void Particles::reserve(std::size_t n) {
   for_each_double_array([n](std::vector<double>& a) { a.reserve(n); });
+  if (two_level) for_each_optional_array([n](std::vector<double>& a) { a.reserve(n); });
   id.reserve(n);
   phase.reserve(n);
   kind.reserve(n);
@@ -22,6 +23,11 @@ std::size_t Particles::add(double x_, double y_, double vx_, double vy_, double 
   vy[i] = vy_;
   rho[i] = rho_;
   mass[i] = mass_;
+  if (two_level) {
+    vxm1.push_back(vx_);
+    vym1.push_back(vy_);
+    rhom1.push_back(rho_);
+  }
   id.push_back(static_cast<std::int32_t>(i));
   phase.push_back(static_cast<std::int16_t>(phase_));
   kind.push_back(static_cast<std::uint8_t>(kind_));
@@ -50,6 +56,9 @@ void compact_one(std::vector<T>& a, const std::vector<std::uint8_t>& drop) {
 void Particles::permute(const std::vector<std::uint32_t>& order) {
   std::vector<double> tmpd;
   for_each_double_array([&](std::vector<double>& a) { permute_one(a, order, tmpd); });
+  for_each_optional_array([&](std::vector<double>& a) {
+    if (!a.empty()) permute_one(a, order, tmpd);
+  });
   std::vector<std::int32_t> tmpi;
   permute_one(id, order, tmpi);
   std::vector<std::int16_t> tmps;
@@ -61,6 +70,9 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
 
 void Particles::remove_if(const std::vector<std::uint8_t>& drop) {
   for_each_double_array([&](std::vector<double>& a) { compact_one(a, drop); });
+  for_each_optional_array([&](std::vector<double>& a) {
+    if (!a.empty()) compact_one(a, drop);
+  });
   compact_one(id, drop);
   compact_one(phase, drop);
   compact_one(body, drop);
@@ -70,8 +82,16 @@ void Particles::remove_if(const std::vector<std::uint8_t>& drop) {
 std::size_t Particles::bytes() const {
   std::size_t b = 0;
   for_each_double_array([&](const std::vector<double>& a) { b += a.capacity() * sizeof(double); });
+  for_each_optional_array([&](const std::vector<double>& a) { b += a.capacity() * sizeof(double); });
   b += id.capacity() * 4 + phase.capacity() * 2 + body.capacity() * 2 + kind.capacity();
   return b;
+}
+
+void Particles::enable_two_level() {
+  two_level = true;
+  vxm1 = vx;
+  vym1 = vy;
+  rhom1 = rho;
 }
 
 }  // namespace boomsph

@@ -45,7 +45,7 @@ struct RunState {
 };
 
 // ---------- checkpoint ----------
-constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '3'};
+constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '4'};
 
 struct Writer {
   std::string buf;
@@ -103,6 +103,7 @@ void write_checkpoint(const std::string& dir, const Simulation& sim, const OilTr
   w.pod(sim.inlet_row_y());
   const Particles& P = sim.particles();
   P.for_each_double_array([&](const std::vector<double>& a) { w.vec(a); });
+  P.for_each_optional_array([&](const std::vector<double>& a) { w.vec(a); });
   w.vec(P.id);
   w.vec(P.phase);
   w.vec(P.kind);
@@ -147,6 +148,7 @@ void read_checkpoint(const std::string& dir, Simulation& sim, OilTracker& oil, R
   const double inlet_row = r.pod<double>();
   Particles& P = sim.particles();
   P.for_each_double_array([&](std::vector<double>& a) { a = r.vec<double>(); });
+  P.for_each_optional_array([&](std::vector<double>& a) { a = r.vec<double>(); });
   P.id = r.vec<std::int32_t>();
   P.phase = r.vec<std::int16_t>();
   P.kind = r.vec<std::uint8_t>();
@@ -154,6 +156,7 @@ void read_checkpoint(const std::string& dir, Simulation& sim, OilTracker& oil, R
   const std::size_t n = P.id.size();
   bool ok = P.phase.size() == n && P.kind.size() == n && P.body.size() == n;
   P.for_each_double_array([&](std::vector<double>& a) { ok = ok && a.size() == n; });
+  P.for_each_optional_array([&](std::vector<double>& a) { ok = ok && a.size() == (P.two_level ? n : 0); });
   if (!ok) throw IoError(fmt::format("{}: checkpoint arrays disagree in length", path));
   std::vector<Body> bodies = sim.bodies();
   const auto nb = r.pod<std::uint64_t>();

@@ -227,6 +227,56 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
 }
 
 
+// Reaction (21) on solid particle a: minus m_f times the acceleration (20) it gives each fluid
+// neighbour f (with the artificial viscosity when on).
+template <KernelType KT, bool KGC>
+static void solid_reaction(const PassData& d, const Kernel& Kc, std::size_t a) {
+  const Case& cs = d.cs;
+  const CellGrid& grid = d.grid;
+  const NeighbourList& nl = d.nl;
+  Particles& P = d.P;
+  const std::vector<double>& mu = d.mu;
+  const double sup2 = Kc.support() * Kc.support();
+  const double h = d.h, eta = 0.01 * h * h, c0 = d.c0;
+  const double alpha_av = cs.artificial_viscosity;
+  const bool av = alpha_av > 0, no_slip = cs.wall_no_slip;
+  const bool hydro_wall = cs.wall_pressure == Case::WallPressure::MirrorHydrostatic;
+  const bool extrapolated = cs.wall_pressure == Case::WallPressure::Extrapolated;
+  const double gvx = cs.gravity[0], gvy = cs.gravity[1];
+  const double xa = P.x[a], ya = P.y[a], vxa = P.vx[a], vya = P.vy[a];
+  const double Va = d.s.vol[a];
+  double fx = 0, fy = 0;
+  for (const std::uint32_t* j = nl.begin(a); j != nl.end(a); ++j) {
+    const std::uint32_t f = *j;
+    const double rx = grid.dx_image(P.x[f] - xa), ry = P.y[f] - ya;
+    const double r2 = rx * rx + ry * ry;
+    if (r2 >= sup2) continue;
+    const double r = std::sqrt(r2);
+    const double dw = Kc.F(r);
+    const double gx = dw * rx, gy = dw * ry;
+    const double rhof = P.rho[f];
+    const double muf = mu[static_cast<std::size_t>(P.phase[f])] + rhof * P.nut[f];
+    const double pw = extrapolated ? P.p[a] : terms::wall_pressure(hydro_wall, P.p[f], rhof, gvx, gvy, rx, ry);
+    const terms::Sym2 Lf = KGC ? terms::Sym2{P.cxx[f], P.cxy[f], P.cyy[f]} : terms::Sym2{};
+    const double cgx = Lf.xx * gx + Lf.xy * gy, cgy = Lf.xy * gx + Lf.yy * gy;
+    const auto acc = terms::wall_force(Va, rhof, P.p[f], pw, (KGC ? d.s.tr[f] : 1.0) * muf, no_slip, rx, ry, r2, eta,
+                                       cgx, cgy, P.vx[f] - P.gvx[a], P.vy[f] - P.gvy[a], gx, gy);
+    double accx = acc.x, accy = acc.y;
+    if (av) {
+      const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhof * Va, rhof, rhof, rx, ry, r2, eta,
+                                                  P.vx[f] - vxa, P.vy[f] - vya, gx, gy);
+      accx += fa.x;
+      accy += fa.y;
+    }
+    fx -= P.mass[f] * accx;
+    fy -= P.mass[f] * accy;
+  }
+  P.fx[a] = fx;
+  P.fy[a] = fy;
+  P.ax[a] = 0;
+  P.ay[a] = 0;
+}
+
 // Pass 2: momentum (13)-(15), wall force (20), porous drag (24), and the reaction (21) on
 // body particles (and on fixed walls when asked).
 template <KernelType KT, bool KGC, bool LAM, bool SPS>
@@ -370,38 +420,7 @@ static void force_pass(const PassData& d, bool wall_reactions) {
       P.fx[a] = 0;
       P.fy[a] = 0;
     } else if (KIND[a] == kBody || wall_reactions) {
-      // reaction (21) on this solid particle: minus m_f times the acceleration (20) it gives fluid f
-      const double Va = VOL[a];
-      double fx = 0, fy = 0;
-      for (const std::uint32_t* j = nl.begin(a); j != nl.end(a); ++j) {
-        const std::uint32_t f = *j;
-        const double rx = grid.dx_image(X[f] - xa), ry = Y[f] - ya;
-        const double r2 = rx * rx + ry * ry;
-        if (r2 >= sup2) continue;
-        const double r = std::sqrt(r2);
-        const double dw = Kc.F(r);
-        const double gx = dw * rx, gy = dw * ry;
-        const double rhof = RHO[f];
-        const double muf = mu[static_cast<std::size_t>(PH[f])] + rhof * NUT[f];
-        const double pw = extrapolated ? PR[a] : terms::wall_pressure(hydro_wall, PR[f], rhof, gvx, gvy, rx, ry);
-        const terms::Sym2 Lf = KGC ? terms::Sym2{CXX[f], CXY[f], CYY[f]} : terms::Sym2{};
-        const double cgx = Lf.xx * gx + Lf.xy * gy, cgy = Lf.xy * gx + Lf.yy * gy;
-        const auto acc = terms::wall_force(Va, rhof, PR[f], pw, (KGC ? TR[f] : 1.0) * muf, no_slip, rx, ry, r2, eta, cgx, cgy,
-                                           VX[f] - GVX[a], VY[f] - GVY[a], gx, gy);
-        double accx = acc.x, accy = acc.y;
-        if (av) {
-          const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhof * Va, rhof, rhof, rx, ry, r2, eta,
-                                                      VX[f] - vxa, VY[f] - vya, gx, gy);
-          accx += fa.x;
-          accy += fa.y;
-        }
-        fx -= M[f] * accx;
-        fy -= M[f] * accy;
-      }
-      P.fx[a] = fx;
-      P.fy[a] = fy;
-      P.ax[a] = 0;
-      P.ay[a] = 0;
+      solid_reaction<KT, KGC>(d, Kc, a);
     } else {
       P.fx[a] = 0;
       P.fy[a] = 0;
@@ -424,6 +443,141 @@ static void force_pass_any(const PassData& d, bool wall_reactions, bool kgc, boo
   if (lam) return force_pass<KT, false, true, false>(d, wall_reactions);
   if (sps) return force_pass<KT, false, false, true>(d, wall_reactions);
   return force_pass<KT, false, false, false>(d, wall_reactions);
+}
+
+// The Verlet scheme's single pass (time.scheme = "verlet", as in DualSPHysics): continuity (12)
+// with delta-SPH, the kernel sum (19), momentum (13)-(14), the wall force (20) and the
+// reactions (21), all at one state, so every pair is visited once a step instead of twice.
+// Without the correction matrix (L = I) and the Smagorinsky stress (load_case refuses both).
+template <KernelType KT, bool LAM, bool WS>
+static long fused_pass(const PassData& d, bool wall_reactions) {
+  const Kernel Kc(KT, d.h);
+  const Case& cs = d.cs;
+  const CellGrid& grid = d.grid;
+  const NeighbourList& nl = d.nl;
+  Particles& P = d.P;
+  const Scratch& S = d.s;
+  const std::vector<double>& mu = d.mu;
+  const std::size_t n = P.size();
+  const double sup2 = Kc.support() * Kc.support();
+  const double h = d.h, eta = 0.01 * h * h, c0 = d.c0;
+  const double dcoef = 2.0 * cs.delta_sph * h * c0;
+  const double w0 = Kc.W(0.0);
+  const double cp = cs.interface_cp;
+  const bool no_slip = cs.wall_no_slip;
+  const double alpha_av = cs.artificial_viscosity;
+  const bool av = alpha_av > 0;
+  const double gxg = cs.gravity[0] + cs.body_force[0], gyg = cs.gravity[1] + cs.body_force[1];
+  const bool hydro_wall = cs.wall_pressure == Case::WallPressure::MirrorHydrostatic;
+  const bool extrapolated = cs.wall_pressure == Case::WallPressure::Extrapolated;
+  const double gvx = cs.gravity[0], gvy = cs.gravity[1];
+  const double* X = P.x.data();
+  const double* Y = P.y.data();
+  const double* VX = P.vx.data();
+  const double* VY = P.vy.data();
+  const double* RHO = P.rho.data();
+  const double* M = P.mass.data();
+  const double* PR = P.p.data();
+  const double* NUT = P.nut.data();
+  const double* GVX = P.gvx.data();
+  const double* GVY = P.gvy.data();
+  const double* VOL = S.vol.data();
+  const double* QXX = S.qxx.data();
+  const bool colagrossi = cs.pressure_form == Case::PressureForm::Colagrossi;
+  const double* WB = colagrossi ? VOL : M;
+  const std::uint8_t* KIND = P.kind.data();
+  const std::int16_t* PH = P.phase.data();
+  long pairs = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
+  for (std::size_t a = 0; a < n; ++a) {
+    if (KIND[a] != kFluid) {
+      P.drho[a] = 0;
+      P.wsum[a] = 1.0;
+      if (KIND[a] == kBody || wall_reactions) {
+        solid_reaction<KT, false>(d, Kc, a);
+      } else {
+        P.fx[a] = P.fy[a] = P.ax[a] = P.ay[a] = 0;
+      }
+      continue;
+    }
+    const double xa = X[a], ya = Y[a], vxa = VX[a], vya = VY[a], rhoa = RHO[a], pa = PR[a];
+    const int pha = PH[a];
+    const double mua = mu[static_cast<std::size_t>(pha)], inv_rhoa = 1.0 / rhoa;
+    const double pscale = colagrossi ? inv_rhoa : 1.0;
+    const double mua_wall = mua + rhoa * NUT[a];
+    const double qxxa = QXX[a];
+    double drho_same = 0, drho_other = 0, diff = 0, ws = 0;
+    double ax = 0, ay = 0, apx = 0, apy = 0;
+    long cnt = 0;
+    const std::uint32_t* const jb = nl.begin(a);
+    const std::uint32_t* const js = nl.split(a);
+    const std::uint32_t* const je = nl.end(a);
+    for (const std::uint32_t* j = jb; j != js; ++j) {
+      const std::uint32_t b = *j;
+      const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
+      const double r2 = rx * rx + ry * ry;
+      if (r2 >= sup2) continue;
+      const double r = std::sqrt(r2);
+      const double dw = Kc.F(r);
+      const double gx = dw * rx, gy = dw * ry;
+      const double uabx = vxa - VX[b], uaby = vya - VY[b];
+      const double ug = uabx * gx + uaby * gy;
+      const double Vb = VOL[b], mb = M[b];
+      const int phb = PH[b];
+      const bool same = pha == phb;
+      const double rg = (rx * gx + ry * gy) / (r2 + eta);
+      drho_same += same ? mb * ug : 0.0;
+      drho_other += same ? 0.0 : Vb * ug;
+      diff += same ? (rhoa - RHO[b]) * rg * Vb : 0.0;
+      if constexpr (WS) ws += Kc.W(r) * Vb;
+      const double fab = -(1.0 + terms::interface_coefficient(same, cp)) * WB[b] * (qxxa + QXX[b]);
+      apx += fab * gx;
+      apy += fab * gy;
+      if constexpr (LAM) {
+        const double fv = Vb * (mua + mu[static_cast<std::size_t>(phb)]) * rg * inv_rhoa;
+        ax += fv * uabx;
+        ay += fv * uaby;
+      }
+      if (av) {
+        const auto fa = terms::artificial_viscosity(alpha_av, c0, h, mb, rhoa, RHO[b], rx, ry, r2, eta, uabx, uaby, gx, gy);
+        ax += fa.x;
+        ay += fa.y;
+      }
+      ++cnt;
+    }
+    for (const std::uint32_t* j = js; j != je; ++j) {
+      const std::uint32_t b = *j;
+      const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
+      const double r2 = rx * rx + ry * ry;
+      if (r2 >= sup2) continue;
+      const double r = std::sqrt(r2);
+      const double dw = Kc.F(r);
+      const double gx = dw * rx, gy = dw * ry;
+      const double Vb = VOL[b];
+      drho_other += Vb * ((vxa - VX[b]) * gx + (vya - VY[b]) * gy);
+      if constexpr (WS) ws += Kc.W(r) * Vb;
+      const double pw = extrapolated ? PR[b] : terms::wall_pressure(hydro_wall, pa, rhoa, gvx, gvy, rx, ry);
+      const auto fw = terms::wall_force(Vb, rhoa, pa, pw, mua_wall, no_slip, rx, ry, r2, eta, gx, gy, vxa - GVX[b],
+                                        vya - GVY[b], gx, gy);
+      ax += fw.x;
+      ay += fw.y;
+      if (av) {
+        const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhoa * Vb, rhoa, rhoa, rx, ry, r2, eta,
+                                                    vxa - VX[b], vya - VY[b], gx, gy);
+        ax += fa.x;
+        ay += fa.y;
+      }
+      ++cnt;
+    }
+    pairs += cnt;
+    P.drho[a] = drho_same + rhoa * drho_other + dcoef * diff;
+    P.wsum[a] = WS ? ws + w0 * VOL[a] : 1.0;
+    P.ax[a] = ax + pscale * apx + gxg;
+    P.ay[a] = ay + pscale * apy + gyg;
+    P.fx[a] = 0;
+    P.fy[a] = 0;
+  }
+  return pairs;
 }
 
 // Pressure of wall and body particles (Adami, Hu & Adams 2012): the Shepard average of the
@@ -623,7 +777,10 @@ void Simulation::free_surface_rule() {
   const std::size_t n = P_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
-    if (P_.kind[i] == kFluid && P_.wsum[i] < beta) P_.rho[i] = rho0_[static_cast<std::size_t>(P_.phase[i])];
+    if (P_.kind[i] == kFluid && P_.wsum[i] < beta) {
+      P_.rho[i] = rho0_[static_cast<std::size_t>(P_.phase[i])];
+      if (P_.two_level) P_.rhom1[i] = P_.rho[i];  // both time levels of the Verlet scheme
+    }
 }
 
 double Simulation::compute_dt() const {
@@ -799,6 +956,93 @@ void Simulation::check_state() {
 // Density and velocity are staggered, so the acoustic oscillation is integrated
 // symplectically (stable up to the CFL limit without artificial dissipation).
 void Simulation::step(double dt_cap) {
+  if (case_.scheme == Case::Scheme::Verlet) step_verlet(dt_cap);
+  else step_position_verlet(dt_cap);
+}
+
+double Simulation::limited_dt(double dt_cap) {
+  double dt = compute_dt();
+  if (dt_cap > 0 && dt_cap < dt) dt = dt_cap;
+  if (dt < case_.dt_min && !(dt_cap > 0 && dt_cap < case_.dt_min))
+    throw InstabilityError(fmt::format(
+        "step {}, t = {:.6g} s: the time step {:.3g} s fell below the floor time.dt_min = {:.3g} s. Likely cause: "
+        "a particle accelerating without bound (penetration or a blow-up); lower time.cfl or check the geometry",
+        steps_, t_, dt, case_.dt_min));
+  return dt;
+}
+
+void Simulation::fused_rates() {
+  const double t0 = omp_get_wtime();
+  update_pressure();
+  update_force_factors();
+  times_.interaction += omp_get_wtime() - t0;
+  wall_pressures();
+  const double t1 = omp_get_wtime();
+  const PassData d{case_, grid_, nlist_, P_, mu_, nu_, scratch_, c0_, K_.h};
+  pairs_ = with_kernel(case_.kernel, [&](auto kt) {
+    constexpr KernelType KT = decltype(kt)::value;
+    const bool lam = case_.laminar_viscosity, ws = case_.free_surface_beta > 0;
+    if (lam) return ws ? fused_pass<KT, true, true>(d, wall_reactions_) : fused_pass<KT, true, false>(d, wall_reactions_);
+    return ws ? fused_pass<KT, false, true>(d, wall_reactions_) : fused_pass<KT, false, false>(d, wall_reactions_);
+  });
+  times_.interaction += omp_get_wtime() - t1;
+  const double t2 = omp_get_wtime();
+  sum_body_forces();
+  times_.bodies += omp_get_wtime() - t2;
+}
+
+// One step of DualSPHysics' Verlet scheme (Monaghan 1989; Crespo et al. 2015), rates at step n
+// from one fused pass:
+//   x^{n+1} = x^n + dt v^n + dt^2/2 a^n,  v^{n+1} = v^{n-1} + 2 dt a^n,  rho^{n+1} = rho^{n-1} + 2 dt drho^n,
+// and every time.verlet_steps steps (and on the first) an Euler step v^{n+1} = v^n + dt a^n,
+// rho^{n+1} = rho^n + dt drho^n, which keeps the two interleaved solutions from drifting apart.
+// The free-surface rule (19) uses the kernel sums of the pass at step n and sets both levels;
+// the step after a Shepard filter (18) is an Euler step too.
+void Simulation::step_verlet(double dt_cap) {
+  if (!rates_valid_) {
+    neighbour_search();
+    fused_rates();
+    rates_valid_ = true;
+  }
+  dt_ = limited_dt(dt_cap);
+  const double dt = dt_, hdt2 = 0.5 * dt_ * dt_, dt2 = 2.0 * dt_;
+  // Euler also right after a Shepard filter, which changed rho^n but not rho^{n-1}
+  const bool euler = steps_ % case_.verlet_steps == 0 ||
+                     (case_.shepard_interval > 0 && steps_ % case_.shepard_interval == 0);
+  const double ti = omp_get_wtime();
+  {
+    const std::size_t n = P_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (P_.kind[i] != kFluid) continue;
+      P_.x[i] += dt * P_.vx[i] + hdt2 * P_.ax[i];
+      P_.y[i] += dt * P_.vy[i] + hdt2 * P_.ay[i];
+      const double vx = P_.vx[i], vy = P_.vy[i], rho = P_.rho[i];
+      if (euler) {
+        P_.vx[i] = vx + dt * P_.ax[i];
+        P_.vy[i] = vy + dt * P_.ay[i];
+        P_.rho[i] = rho + dt * P_.drho[i];
+      } else {
+        P_.vx[i] = P_.vxm1[i] + dt2 * P_.ax[i];
+        P_.vy[i] = P_.vym1[i] + dt2 * P_.ay[i];
+        P_.rho[i] = P_.rhom1[i] + dt2 * P_.drho[i];
+      }
+      P_.vxm1[i] = vx;
+      P_.vym1[i] = vy;
+      P_.rhom1[i] = rho;
+    }
+  }
+  t_ += dt;
+  ++steps_;
+  if (case_.shepard_interval > 0 && steps_ % case_.shepard_interval == 0) shepard_filter();
+  free_surface_rule();
+  times_.integration += omp_get_wtime() - ti;
+  update_neighbours(0.0);
+  fused_rates();
+  check_state();
+}
+
+void Simulation::step_position_verlet(double dt_cap) {
   if (!rates_valid_) {
     neighbour_search();
     density_rates();
@@ -809,13 +1053,7 @@ void Simulation::step(double dt_cap) {
     compute_rates();
     rates_valid_ = true;
   }
-  dt_ = compute_dt();
-  if (dt_cap > 0 && dt_cap < dt_) dt_ = dt_cap;
-  if (dt_ < case_.dt_min && !(dt_cap > 0 && dt_cap < case_.dt_min))
-    throw InstabilityError(fmt::format(
-        "step {}, t = {:.6g} s: the time step {:.3g} s fell below the floor time.dt_min = {:.3g} s. Likely cause: "
-        "a particle accelerating without bound (penetration or a blow-up); lower time.cfl or check the geometry",
-        steps_, t_, dt_, case_.dt_min));
+  dt_ = limited_dt(dt_cap);
   const double dt = dt_, hdt = 0.5 * dt_;
   double ti = omp_get_wtime();
   {

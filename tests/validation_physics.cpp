@@ -9,11 +9,11 @@ namespace {
 
 // Hydrostatic tank: water 1 m deep; after settling, pressure within 2% of rho g depth below the
 // top three particle layers (time-averaged over the last 0.5 s to remove the acoustic ringing).
-TEST(Validation, HydrostaticPressure) {
+void check_hydrostatic(const std::string& sets) {
   const double dx = 0.02;  // the case's own resolution
   const std::string out = vt::temp_dir("hydrostatic");
   ASSERT_EQ(vt::boomsph("run " + vt::source("cases/validation/hydrostatic.toml") + " --out " + out +
-                        " --no-progress --set time.end=2.0"),
+                        " --no-progress --set time.end=2.0" + sets),
             0);
   const auto snaps = vt::snapshots(out);
   ASSERT_GE(snaps.size(), 10u);
@@ -47,6 +47,14 @@ TEST(Validation, HydrostaticPressure) {
   const double ke = csv.rows.back()[static_cast<std::size_t>(csv.col("kinetic_energy"))];
   EXPECT_LT(ke / (rho0 * 1.0 * 1.0), 1e-3);
   std::filesystem::remove_all(out);
+}
+
+TEST(Validation, HydrostaticPressure) { check_hydrostatic(""); }
+// The same tank with the Verlet scheme of the speed benchmark (one fused pass a step; no kernel
+// correction, which that scheme does not have), same tolerances.
+TEST(Validation, HydrostaticPressureVerletScheme) {
+  check_hydrostatic(
+      " --set time.scheme=verlet --set physics.kernel_correction=false --set physics.smagorinsky_cs=0");
 }
 
 // Two layers: 0.8 m water under 0.2 m oil (rho 850): the interface stays within one dx of
@@ -167,6 +175,7 @@ TEST(Validation, PoiseuilleProfile) {
   EXPECT_EQ(checked, 3);
   std::filesystem::remove_all(out);
 }
+
 
 // Dam break (Koshizuka & Oka 1996; Martin & Moyce 1952, n^2 = 2, a = 2.25 in): the front
 // Z = x/a against T = t sqrt(2 g / a), within 8% of both until the water reaches the far wall.

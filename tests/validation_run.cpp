@@ -83,6 +83,29 @@ TEST(Run, StopAndResumeIsBitIdentical) {
   fs::remove_all(parts);
 }
 
+// The Verlet scheme (time.scheme = "verlet", the speed benchmark's): the same bits with 1 and 2
+// threads, and a run stopped twice and resumed ends bit-identical to an uninterrupted one (its
+// checkpoint holds the second time level).
+TEST(Run, VerletSchemeSameBitsAndResume) {
+  const std::string sets = " --no-progress --set resolution.dx=0.05 --set time.end=0.1 --set time.output_interval=0.05 --set time.scheme=verlet"
+                           " --set domain.min=[-0.3,-0.3] --set domain.max=[4.3,3.0]";
+  const std::string c = src("cases/bench/dambreak-2d.toml");
+  const std::string a = tmp("v1"), b = tmp("v2"), parts = tmp("vparts");
+  ASSERT_EQ(sh("run " + c + " --out " + a + " --threads 1" + sets), 0);
+  ASSERT_EQ(sh("run " + c + " --out " + b + " --threads 2" + sets), 0);
+  const std::string sa = last_snapshot(a);
+  ASSERT_FALSE(sa.empty());
+  EXPECT_TRUE(sa == last_snapshot(b)) << "final snapshots differ between 1 and 2 threads";
+  ASSERT_EQ(sh("run " + c + " --out " + parts + sets + " --stop-after-steps 117"), 143);
+  ASSERT_EQ(sh("resume " + parts + " --no-progress --stop-after-steps 95"), 143);
+  ASSERT_EQ(sh("resume " + parts + " --no-progress"), 0);
+  EXPECT_TRUE(sa == last_snapshot(parts)) << "resumed run differs from the uninterrupted one";
+  EXPECT_EQ(slurp(a + "/timeseries.csv"), slurp(parts + "/timeseries.csv"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+  fs::remove_all(parts);
+}
+
 TEST(Run, OutputsAreConsistent) {
   const std::string d = tmp("out");
   ASSERT_EQ(sh("run " + src("cases/paper/fig4-light.toml") + " --out " + d + kFlume), 0);

@@ -132,6 +132,11 @@ struct Case {
   double dt_min = 1e-9;
   double dt_max = 1e-2;
   long max_steps = 0;  // 0: unlimited
+  // time integrator: "position_verlet" (two neighbour passes a step, the default) or "verlet"
+  // (DualSPHysics' Verlet: one fused pass, v and rho from two levels back, an Euler step every
+  // verlet_steps steps; no kernel correction, Smagorinsky stress, bodies or inlet)
+  enum class Scheme { PositionVerlet, Verlet } scheme = Scheme::PositionVerlet;
+  long verlet_steps = 40;
 
   // domain
   bool domain_auto = true;

@@ -30,6 +30,10 @@ struct Particles {
   // position at the last neighbour-list build (the list is valid while no particle has moved
   // more than half the skin since)
   std::vector<double> xref, yref;
+  // velocity and density one step back, for the Verlet scheme (time.scheme = "verlet"); empty
+  // otherwise (two_level false), so other runs pay no memory for them
+  std::vector<double> vxm1, vym1, rhom1;
+  bool two_level = false;
   std::vector<std::int32_t> id;
   std::vector<std::int16_t> phase;  // fluid phase index; -1 for walls and bodies
   std::vector<std::uint8_t> kind;   // Kind
@@ -47,6 +51,8 @@ struct Particles {
   bool is_fluid(std::size_t i) const { return kind[i] == static_cast<std::uint8_t>(Kind::Fluid); }
   /// Bytes held by the particle arrays (capacity, not size).
   std::size_t bytes() const;
+  /// Allocate the Verlet scheme's previous level (v, rho copied from the present one).
+  void enable_two_level();
 
   template <class F> void for_each_double_array(F&& f) {
     for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
@@ -57,6 +63,13 @@ struct Particles {
     for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
                     &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum, &xref, &yref})
       f(*a);
+  }
+  /// The optional arrays (each empty or one value a particle).
+  template <class F> void for_each_optional_array(F&& f) {
+    for (auto* a : {&vxm1, &vym1, &rhom1}) f(*a);
+  }
+  template <class F> void for_each_optional_array(F&& f) const {
+    for (auto* a : {&vxm1, &vym1, &rhom1}) f(*a);
   }
 };
 

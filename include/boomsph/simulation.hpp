@@ -93,6 +93,9 @@ public:
   void wall_pressures();
   /// Pass 2: accelerations and wall reactions at the current state.
   void compute_rates();
+  /// The Verlet scheme's one pass: drho, kernel sums, accelerations and wall reactions at the
+  /// current state (pressure and per-particle factors first).
+  void fused_rates();
 
 private:
   void setup_particles();
@@ -111,6 +114,9 @@ private:
   void inlet_emit();
   void inlet_hold();
   void check_state();
+  void step_position_verlet(double dt_cap);
+  void step_verlet(double dt_cap);
+  double limited_dt(double dt_cap);
   double compute_dt() const;
 
   Case case_;
