@@ -467,6 +467,7 @@ static long fused_pass(const PassData& d, bool wall_reactions) {
   const bool no_slip = cs.wall_no_slip;
   const double alpha_av = cs.artificial_viscosity;
   const bool av = alpha_av > 0;
+  const double ach = alpha_av * c0 * h;
   const double gxg = cs.gravity[0] + cs.body_force[0], gyg = cs.gravity[1] + cs.body_force[1];
   const bool hydro_wall = cs.wall_pressure == Case::WallPressure::MirrorHydrostatic;
   const bool extrapolated = cs.wall_pressure == Case::WallPressure::Extrapolated;
@@ -506,8 +507,8 @@ static long fused_pass(const PassData& d, bool wall_reactions) {
     const double pscale = colagrossi ? inv_rhoa : 1.0;
     const double mua_wall = mua + rhoa * NUT[a];
     const double qxxa = QXX[a];
-    double drho_same = 0, drho_other = 0, diff = 0, ws = 0;
-    double ax = 0, ay = 0, apx = 0, apy = 0;
+    // few accumulators (they live in registers): drho sums (12) and delta-SPH, (ax, ay) every force
+    double drho = 0, ws = 0, ax = 0, ay = 0;
     long cnt = 0;
     const std::uint32_t* const jb = nl.begin(a);
     const std::uint32_t* const js = nl.split(a);
@@ -522,26 +523,25 @@ static long fused_pass(const PassData& d, bool wall_reactions) {
       const double gx = dw * rx, gy = dw * ry;
       const double uabx = vxa - VX[b], uaby = vya - VY[b];
       const double ug = uabx * gx + uaby * gy;
-      const double Vb = VOL[b], mb = M[b];
+      const double Vb = VOL[b], mb = M[b], rhob = RHO[b];
       const int phb = PH[b];
       const bool same = pha == phb;
-      const double rg = (rx * gx + ry * gy) / (r2 + eta);
-      drho_same += same ? mb * ug : 0.0;
-      drho_other += same ? 0.0 : Vb * ug;
-      diff += same ? (rhoa - RHO[b]) * rg * Vb : 0.0;
+      // one division a pair: 1/(r^2 + eta) and, for the artificial viscosity, 1/(rho_bar (r^2 + eta))
+      const double d1 = r2 + eta, rbar = 0.5 * (rhoa + rhob);
+      const double inv = 1.0 / (d1 * rbar), inv_d1 = rbar * inv;
+      const double rg = (rx * gx + ry * gy) * inv_d1;
+      // (12): m_b for the same phase, rho_a V_b for the other; delta-SPH within the phase
+      drho += same ? mb * ug + dcoef * (rhoa - rhob) * rg * Vb : rhoa * Vb * ug;
       if constexpr (WS) ws += Kc.W(r) * Vb;
-      const double fab = -(1.0 + terms::interface_coefficient(same, cp)) * WB[b] * (qxxa + QXX[b]);
-      apx += fab * gx;
-      apy += fab * gy;
+      // minus (13), and the artificial viscosity: -m_b Pi_ab grad W
+      double f = -(1.0 + terms::interface_coefficient(same, cp)) * WB[b] * (qxxa + QXX[b]) * pscale;
+      if (av) f -= mb * terms::artificial_viscosity_pi(ach, uabx * rx + uaby * ry, inv);
+      ax += f * gx;
+      ay += f * gy;
       if constexpr (LAM) {
         const double fv = Vb * (mua + mu[static_cast<std::size_t>(phb)]) * rg * inv_rhoa;
         ax += fv * uabx;
         ay += fv * uaby;
-      }
-      if (av) {
-        const auto fa = terms::artificial_viscosity(alpha_av, c0, h, mb, rhoa, RHO[b], rx, ry, r2, eta, uabx, uaby, gx, gy);
-        ax += fa.x;
-        ay += fa.y;
       }
       ++cnt;
     }
@@ -554,7 +554,8 @@ static long fused_pass(const PassData& d, bool wall_reactions) {
       const double dw = Kc.F(r);
       const double gx = dw * rx, gy = dw * ry;
       const double Vb = VOL[b];
-      drho_other += Vb * ((vxa - VX[b]) * gx + (vya - VY[b]) * gy);
+      const double uabx = vxa - VX[b], uaby = vya - VY[b];
+      drho += rhoa * Vb * (uabx * gx + uaby * gy);
       if constexpr (WS) ws += Kc.W(r) * Vb;
       const double pw = extrapolated ? PR[b] : terms::wall_pressure(hydro_wall, pa, rhoa, gvx, gvy, rx, ry);
       const auto fw = terms::wall_force(Vb, rhoa, pa, pw, mua_wall, no_slip, rx, ry, r2, eta, gx, gy, vxa - GVX[b],
@@ -562,18 +563,17 @@ static long fused_pass(const PassData& d, bool wall_reactions) {
       ax += fw.x;
       ay += fw.y;
       if (av) {
-        const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhoa * Vb, rhoa, rhoa, rx, ry, r2, eta,
-                                                    vxa - VX[b], vya - VY[b], gx, gy);
-        ax += fa.x;
-        ay += fa.y;
+        const double pi = terms::artificial_viscosity_pi(ach, uabx * rx + uaby * ry, inv_rhoa / (r2 + eta));
+        ax -= rhoa * Vb * pi * gx;
+        ay -= rhoa * Vb * pi * gy;
       }
       ++cnt;
     }
     pairs += cnt;
-    P.drho[a] = drho_same + rhoa * drho_other + dcoef * diff;
+    P.drho[a] = drho;
     P.wsum[a] = WS ? ws + w0 * VOL[a] : 1.0;
-    P.ax[a] = ax + pscale * apx + gxg;
-    P.ay[a] = ay + pscale * apy + gyg;
+    P.ax[a] = ax + gxg;
+    P.ay[a] = ay + gyg;
     P.fx[a] = 0;
     P.fy[a] = 0;
   }

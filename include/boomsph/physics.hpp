@@ -87,6 +87,10 @@ inline V2 artificial_viscosity(double alpha, double c, double h, double m_b, dou
   const double pi = -alpha * c * h * ur / (0.5 * (rho_a + rho_b) * (r2 + eta));
   return {-m_b * pi * gx, -m_b * pi * gy};
 }
+/// The same Pi_ab without a branch or its own division: inv = 1 / (rho_bar (r^2 + eta)).
+inline double artificial_viscosity_pi(double alpha_c_h, double ur, double inv) {
+  return -alpha_c_h * (ur < 0.0 ? ur : 0.0) * inv;
+}
 
 /// delta-SPH density diffusion (Molteni & Colagrossi), same phase only (option):
 /// delta h c psi_ab . grad_a W V_b with psi_ab = 2 (rho_b - rho_a) r_ba / r^2.
