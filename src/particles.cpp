@@ -6,7 +6,10 @@ namespace boomsph {
 
 void Particles::reserve(std::size_t n) {
   for_each_double_array([n](std::vector<double>& a) { a.reserve(n); });
-  if (two_level) for_each_optional_array([n](std::vector<double>& a) { a.reserve(n); });
+  for (auto* a : {&vxm1, &vym1, &rhom1})
+    if (two_level) a->reserve(n);
+  for (auto* a : {&rxx, &rxy, &ryy, &nut})
+    if (turbulence) a->reserve(n);
   id.reserve(n);
   phase.reserve(n);
   kind.reserve(n);
@@ -23,6 +26,8 @@ std::size_t Particles::add(double x_, double y_, double vx_, double vy_, double 
   vy[i] = vy_;
   rho[i] = rho_;
   mass[i] = mass_;
+  if (turbulence)
+    for (auto* a : {&rxx, &rxy, &ryy, &nut}) a->push_back(0.0);
   if (two_level) {
     vxm1.push_back(vx_);
     vym1.push_back(vy_);
@@ -85,6 +90,11 @@ std::size_t Particles::bytes() const {
   for_each_optional_array([&](const std::vector<double>& a) { b += a.capacity() * sizeof(double); });
   b += id.capacity() * 4 + phase.capacity() * 2 + body.capacity() * 2 + kind.capacity();
   return b;
+}
+
+void Particles::enable_turbulence() {
+  turbulence = true;
+  for (auto* a : {&rxx, &rxy, &ryy, &nut}) a->assign(size(), 0.0);
 }
 
 void Particles::enable_two_level() {

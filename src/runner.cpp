@@ -148,7 +148,11 @@ void read_checkpoint(const std::string& dir, Simulation& sim, OilTracker& oil, R
   const double inlet_row = r.pod<double>();
   Particles& P = sim.particles();
   P.for_each_double_array([&](std::vector<double>& a) { a = r.vec<double>(); });
-  P.for_each_optional_array([&](std::vector<double>& a) { a = r.vec<double>(); });
+  std::vector<std::size_t> optional_sizes;  // each is 0 or n, as the case asks
+  P.for_each_optional_array([&](std::vector<double>& a) {
+    optional_sizes.push_back(a.empty() ? 0 : 1);
+    a = r.vec<double>();
+  });
   P.id = r.vec<std::int32_t>();
   P.phase = r.vec<std::int16_t>();
   P.kind = r.vec<std::uint8_t>();
@@ -156,7 +160,8 @@ void read_checkpoint(const std::string& dir, Simulation& sim, OilTracker& oil, R
   const std::size_t n = P.id.size();
   bool ok = P.phase.size() == n && P.kind.size() == n && P.body.size() == n;
   P.for_each_double_array([&](std::vector<double>& a) { ok = ok && a.size() == n; });
-  P.for_each_optional_array([&](std::vector<double>& a) { ok = ok && a.size() == (P.two_level ? n : 0); });
+  std::size_t k = 0;
+  P.for_each_optional_array([&](std::vector<double>& a) { ok = ok && a.size() == optional_sizes[k++] * n; });
   if (!ok) throw IoError(fmt::format("{}: checkpoint arrays disagree in length", path));
   std::vector<Body> bodies = sim.bodies();
   const auto nb = r.pod<std::uint64_t>();

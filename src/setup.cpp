@@ -187,6 +187,7 @@ Simulation::Simulation(const Case& c) : case_(c) {
 
   hydrostatic_init();
   if (case_.scheme == Case::Scheme::Verlet) P_.enable_two_level();
+  if (case_.smagorinsky_cs > 0) P_.enable_turbulence();
   phase_mass0_.assign(case_.phases.size(), 0.0);
   for (std::size_t i = 0; i < P_.size(); ++i)
     if (P_.is_fluid(i)) phase_mass0_[static_cast<std::size_t>(P_.phase[i])] += P_.mass[i];

@@ -255,7 +255,7 @@ static void solid_reaction(const PassData& d, const Kernel& Kc, std::size_t a) {
     const double dw = Kc.F(r);
     const double gx = dw * rx, gy = dw * ry;
     const double rhof = P.rho[f];
-    const double muf = mu[static_cast<std::size_t>(P.phase[f])] + rhof * P.nut[f];
+    const double muf = mu[static_cast<std::size_t>(P.phase[f])] + (P.turbulence ? rhof * P.nut[f] : 0.0);
     const double pw = extrapolated ? P.p[a] : terms::wall_pressure(hydro_wall, P.p[f], rhof, gvx, gvy, rx, ry);
     const terms::Sym2 Lf = KGC ? terms::Sym2{P.cxx[f], P.cxy[f], P.cyy[f]} : terms::Sym2{};
     const double cgx = Lf.xx * gx + Lf.xy * gy, cgy = Lf.xy * gx + Lf.yy * gy;
@@ -337,9 +337,10 @@ static void force_pass(const PassData& d, bool wall_reactions) {
       const double rhoa = RHO[a], pa = PR[a], mua = mu[static_cast<std::size_t>(pha)];
       const double inv_rhoa = 1.0 / rhoa;
       const double pscale = colagrossi ? inv_rhoa : 1.0;
-      const double rxxa = RXX[a] * inv_rhoa, rxya = RXY[a] * inv_rhoa, ryya = RYY[a] * inv_rhoa;
+      const double rxxa = SPS ? RXX[a] * inv_rhoa : 0.0, rxya = SPS ? RXY[a] * inv_rhoa : 0.0,
+                   ryya = SPS ? RYY[a] * inv_rhoa : 0.0;
       // the wall's viscous stress carries the eddy viscosity too (Smagorinsky wall friction)
-      const double mua_wall = mua + rhoa * NUT[a];
+      const double mua_wall = mua + (SPS ? rhoa * NUT[a] : 0.0);
       const terms::Sym2 La = KGC ? terms::Sym2{CXX[a], CXY[a], CYY[a]} : terms::Sym2{};
       const double qxxa = QXX[a];
       const double qxya = KGC ? QXY[a] : 0.0, qyya = KGC ? QYY[a] : qxxa, tra = KGC ? TR[a] : 1.0;
@@ -479,7 +480,6 @@ static long fused_pass(const PassData& d, bool wall_reactions) {
   const double* RHO = P.rho.data();
   const double* M = P.mass.data();
   const double* PR = P.p.data();
-  const double* NUT = P.nut.data();
   const double* GVX = P.gvx.data();
   const double* GVY = P.gvy.data();
   const double* VOL = S.vol.data();
@@ -505,7 +505,7 @@ static long fused_pass(const PassData& d, bool wall_reactions) {
     const int pha = PH[a];
     const double mua = mu[static_cast<std::size_t>(pha)], inv_rhoa = 1.0 / rhoa;
     const double pscale = colagrossi ? inv_rhoa : 1.0;
-    const double mua_wall = mua + rhoa * NUT[a];
+    const double mua_wall = mua;  // no eddy viscosity in this scheme
     const double qxxa = QXX[a];
     // few accumulators (they live in registers): drho sums (12) and delta-SPH, (ax, ay) every force
     double drho = 0, ws = 0, ax = 0, ay = 0;
@@ -793,7 +793,7 @@ double Simulation::compute_dt() const {
     const double v = std::sqrt(P_.vx[i] * P_.vx[i] + P_.vy[i] * P_.vy[i]);
     vmax = std::max(vmax, v);
     amax = std::max(amax, std::sqrt(P_.ax[i] * P_.ax[i] + P_.ay[i] * P_.ay[i]));
-    numax = std::max(numax, nu_[static_cast<std::size_t>(P_.phase[i])] + P_.nut[i]);
+    numax = std::max(numax, nu_[static_cast<std::size_t>(P_.phase[i])] + (P_.turbulence ? P_.nut[i] : 0.0));
     if (absorber && P_.x[i] >= case_.absorber.x0 && P_.x[i] <= case_.absorber.x1)
       kmax = std::max(kmax, nu_[static_cast<std::size_t>(P_.phase[i])] * case_.absorber.n_w / case_.absorber.Kp +
                                 case_.absorber.Cf * case_.absorber.n_w * case_.absorber.n_w /

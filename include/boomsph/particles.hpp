@@ -21,8 +21,6 @@ struct Particles {
   std::vector<double> gvx, gvy;
   // body-frame coordinates of a body particle (unused for others)
   std::vector<double> lx, ly;
-  // Reynolds stress R (eq. 7) per particle: xx, xy, yy; eddy viscosity
-  std::vector<double> rxx, rxy, ryy, nut;
   // kernel gradient correction L = (sum_b V_b r_ba (x) grad W_ab)^-1 (symmetric: xx, xy, yy)
   std::vector<double> cxx, cxy, cyy;
   // kernel sum  sum_b W_ab V_b  of eq. (19), for the free-surface rule and output
@@ -30,8 +28,11 @@ struct Particles {
   // position at the last neighbour-list build (the list is valid while no particle has moved
   // more than half the skin since)
   std::vector<double> xref, yref;
-  // velocity and density one step back, for the Verlet scheme (time.scheme = "verlet"); empty
-  // otherwise (two_level false), so other runs pay no memory for them
+  // Optional arrays: empty unless the case needs them, so other runs pay no memory for them.
+  // Reynolds stress R (eq. 7) per particle: xx, xy, yy; eddy viscosity (Smagorinsky stress on)
+  std::vector<double> rxx, rxy, ryy, nut;
+  bool turbulence = false;
+  // velocity and density one step back, for the Verlet scheme (time.scheme = "verlet")
   std::vector<double> vxm1, vym1, rhom1;
   bool two_level = false;
   std::vector<std::int32_t> id;
@@ -53,23 +54,25 @@ struct Particles {
   std::size_t bytes() const;
   /// Allocate the Verlet scheme's previous level (v, rho copied from the present one).
   void enable_two_level();
+  /// Allocate the Reynolds stress and eddy viscosity (zero).
+  void enable_turbulence();
 
   template <class F> void for_each_double_array(F&& f) {
-    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
-                    &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum, &xref, &yref})
+    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &fx, &fy, &gvx, &gvy, &lx, &ly, &cxx,
+                    &cxy, &cyy, &wsum, &xref, &yref})
       f(*a);
   }
   template <class F> void for_each_double_array(F&& f) const {
-    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &fx, &fy, &gvx, &gvy, &lx, &ly, &rxx,
-                    &rxy, &ryy, &nut, &cxx, &cxy, &cyy, &wsum, &xref, &yref})
+    for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &p, &drho, &ax, &ay, &fx, &fy, &gvx, &gvy, &lx, &ly, &cxx,
+                    &cxy, &cyy, &wsum, &xref, &yref})
       f(*a);
   }
   /// The optional arrays (each empty or one value a particle).
   template <class F> void for_each_optional_array(F&& f) {
-    for (auto* a : {&vxm1, &vym1, &rhom1}) f(*a);
+    for (auto* a : {&rxx, &rxy, &ryy, &nut, &vxm1, &vym1, &rhom1}) f(*a);
   }
   template <class F> void for_each_optional_array(F&& f) const {
-    for (auto* a : {&vxm1, &vym1, &rhom1}) f(*a);
+    for (auto* a : {&rxx, &rxy, &ryy, &nut, &vxm1, &vym1, &rhom1}) f(*a);
   }
 };
 
