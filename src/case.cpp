@@ -564,6 +564,8 @@ Case build(const toml::table& root, const std::string& file) {
     Section s = top.sub("failure");
     c.failure.threshold = s.in_range("threshold", 0.05, 0.0, 1.0);
     c.failure.transient = s.num("transient", -1);
+    if (s.has("submergence")) c.failure.submergence = s.in_range("submergence", 0.0, 0.0, 100.0);
+    c.failure.submergence_time = s.in_range("submergence_time", 1.0, 0.0, 1e6);
     s.finish();
   }
   for (auto& s : top.tables("gauges")) {

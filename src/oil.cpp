@@ -44,6 +44,18 @@ void OilTracker::update(const Simulation& sim) {
   const double x_face = b->xc - 0.5 * c.boom.float_width;
   const double y_float_bottom = b->yc - 0.5 * c.boom.float_height;
   const double t = sim.time();
+  {
+    const double depth = c.failure.submergence >= 0 ? c.failure.submergence : b->y_top_local;
+    const bool under = b->yc + b->y_top_local < c.boom.waterline - depth;
+    if (!under) under_since_ = -1;
+    else if (under_since_ < 0) under_since_ = t;
+    // the lowest point of a rotated boom is not tracked: the skirt tip stands for it
+    boom_lost_ = under && c.flume.enabled && b->yc + b->y_skirt_local < 2.0 * c.dx;
+    if (submerged_time_ < 0 && ((under && t - under_since_ >= c.failure.submergence_time) || boom_lost_)) {
+      submerged_time_ = under_since_ >= 0 ? under_since_ : t;
+      if (failure_time_ < 0 || submerged_time_ < failure_time_) failure_time_ = submerged_time_;
+    }
+  }
   std::vector<std::size_t> fresh;
   for (std::size_t i = 0; i < P.size(); ++i) {
     if (!P.is_fluid(i) || P.phase[i] == water_) continue;
@@ -129,6 +141,7 @@ OilAccount OilTracker::account(const Simulation& sim) const {
 std::vector<std::string> OilTracker::modes() const {
   std::vector<std::string> out;
   if (!failed()) return out;
+  if (submerged()) out.emplace_back("submergence");
   double total = 0;
   for (double v : mode_volume_) total += v;
   std::vector<int> idx{0, 1, 2, 3, 4};

@@ -119,6 +119,7 @@ void write_checkpoint(const std::string& dir, const Simulation& sim, const OilTr
   w.vec(oil.crossed);
   for (double v : oil.mode_volume_) w.pod(v);
   w.pod(oil.escaped_late_), w.pod(oil.t_contact_), w.pod(oil.failure_time_), w.pod(oil.escaped_early_);
+  w.pod(oil.submerged_time_), w.pod(oil.under_since_), w.pod(static_cast<std::uint8_t>(oil.boom_lost_));
   w.pod(st.next_output);
   w.pod(st.output_index);
   w.pod<std::uint64_t>(st.pvd.size());
@@ -176,6 +177,9 @@ void read_checkpoint(const std::string& dir, Simulation& sim, OilTracker& oil, R
   for (double& v : oil.mode_volume_) v = r.pod<double>();
   oil.escaped_late_ = r.pod<double>(), oil.t_contact_ = r.pod<double>(), oil.failure_time_ = r.pod<double>();
   oil.escaped_early_ = r.pod<double>();
+  oil.submerged_time_ = r.pod<double>();
+  oil.under_since_ = r.pod<double>();
+  oil.boom_lost_ = r.pod<std::uint8_t>() != 0;
   st.next_output = r.pod<double>();
   st.output_index = r.pod<long>();
   const auto np = r.pod<std::uint64_t>();
@@ -316,6 +320,9 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
     j["failed"] = oil.failed();
     j["failure_mode"] = oil.modes();
     j["failure_time"] = oil.failed() ? json(oil.failure_time()) : json(nullptr);
+    j["boom_submerged"] = oil.submerged();
+    j["boom_lost"] = oil.boom_lost();
+    j["submergence_time"] = oil.submerged() ? json(oil.submerged_time()) : json(nullptr);
     j["transient_end"] = oil.transient_end() >= 0 ? json(oil.transient_end()) : json(nullptr);
     json mv;
     for (int k = 0; k < kFailureModes; ++k)
@@ -368,7 +375,7 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
 
   if (st.output_index == 0) do_output();
   const double eps = 1e-9 * c.t_end;
-  while (sim.time() < c.t_end - eps && !boom_done(sim)) {
+  while (sim.time() < c.t_end - eps && !boom_done(sim) && !oil.boom_lost()) {
     if (c.max_steps > 0 && sim.steps() >= c.max_steps) break;
     const double cap = std::min(st.next_output, c.t_end) - sim.time();
     sim.step(cap > eps ? cap : 0);
@@ -407,6 +414,11 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
   const double last_out = st.output_index > 0 ? static_cast<double>(st.output_index - 1) * c.output_interval : -1.0;
   if (st.csv_rows.empty() || sim.time() > last_out + eps) do_output();
   if (tty) fmt::print("\n");
+  if (oil.boom_lost())
+    fmt::print(stderr,
+               "boomsph: the boom sank to the flume bottom at t = {:.4g} s (under water since t = {:.4g} s): failure "
+               "by submergence; the run ends here\n",
+               sim.time(), oil.submerged_time());
   write_checkpoint(dir, sim, oil, st, wall());
   const json j = summary_json(sim, oil, st, wall(), threads, "finished");
   write_file_atomic(dir + "/summary.json", j.dump(2) + "\n");
@@ -499,7 +511,7 @@ int resume_run(const std::string& dir, int threads_opt, bool progress, long stop
     RunState st;
     read_checkpoint(dir, sim, oil, st);
     const int threads = threads_opt > 0 ? threads_opt : omp_get_max_threads();
-    if (sim.time() >= c.t_end * (1 - 1e-9) || boom_done(sim)) {
+    if (sim.time() >= c.t_end * (1 - 1e-9) || boom_done(sim) || oil.boom_lost()) {
       fmt::print(stderr, "boomsph: {} is already finished (t = {:.6g} s)\n", dir, sim.time());
       return 0;
     }

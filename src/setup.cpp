@@ -420,17 +420,19 @@ void Simulation::setup_particles() {
     b.xc = bd.x0;
     b.yc = yc;
     b.y_design = yc;
-    double vol = 0, lymin = 1e300, lxmax = -1e300;
+    double vol = 0, lymin = 1e300, lymax = -1e300, lxmax = -1e300;
     for (std::size_t i = start; i < P_.size(); ++i) {
       const double frac = std::clamp((0.0 - (P_.ly[i] - 0.5 * dx)) / dx, 0.0, 1.0);
       vol += frac * dx * dx;
       lymin = std::min(lymin, P_.ly[i]);
+      lymax = std::max(lymax, P_.ly[i]);
       lxmax = std::max(lxmax, P_.lx[i]);
     }
     b.mass = bd.mass > 0 ? bd.mass : case_.phases[static_cast<std::size_t>(case_.phase_index("water"))].rho0 * vol;
     b.draft = -(lymin - 0.5 * dx);
     b.x_trail_local = lxmax + 0.5 * dx;
     b.y_skirt_local = lymin - 0.5 * dx;
+    b.y_top_local = lymax + 0.5 * dx;
     double I = 0;
     for (std::size_t i = start; i < P_.size(); ++i) I += (P_.lx[i] * P_.lx[i] + P_.ly[i] * P_.ly[i]);
     b.inertia = I * b.mass / static_cast<double>(P_.size() - start);

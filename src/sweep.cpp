@@ -252,6 +252,7 @@ const char* mode_letter(const std::string& m) {
   if (m == "critical_accumulation") return "C";
   if (m == "splash_over") return "S";
   if (m == "planing") return "P";
+  if (m == "submergence") return "U";
   return "?";
 }
 
@@ -411,7 +412,7 @@ void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunO
   for (int k = 0; k <= 4; ++k)
     text_at(cr, fmt::format("{:.0f}%", 100 * threshold * k), bx + bw * k / 4.0, by + 24);
   text_at(cr, "escaped fraction of the released oil (threshold: yellow)", bx, by + 42, 0.0);
-  text_at(cr, "ok contained · n/c the oil never reached the boom · E entrainment · D drainage · C critical accumulation · S splash-over · P planing", bx,
+  text_at(cr, "ok contained · n/c the oil never reached the boom · E entrainment · D drainage · C critical accumulation · S splash-over · P planing · U submergence (the boom sank)", bx,
           by + 62, 0.0);
   text_at(cr, "× unstable run (F×: oil had escaped) · … stopped · — no result · heavy frame: failed", bx, by + 80, 0.0);
   cairo_surface_flush(surf);

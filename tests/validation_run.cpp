@@ -145,6 +145,29 @@ TEST(Run, OutputsAreConsistent) {
   fs::remove_all(d);
 }
 
+// A boom three times heavier than the water its design draft displaces cannot float: it sinks,
+// the run reports failure by submergence (from when its top went under), and ends normally when
+// the boom reaches the flume bottom, instead of being pushed through it.
+TEST(Run, SinkingBoomFailsBySubmergence) {
+  const std::string d = tmp("sink");
+  const std::string sets = " --no-progress --set resolution.dx=0.15 --set time.end=8 --set time.output_interval=0.1"
+                           " --set boom.speed=0 --set boom.mass=600 --set output.pictures=[] --set output.snapshots=false";
+  ASSERT_EQ(sh("run " + src("cases/paper/fig7-calm.toml") + " --out " + d + sets), 0);
+  const std::string summary = slurp(d + "/summary.json");
+  auto value = [&](const std::string& key) {
+    const auto p = summary.find("\"" + key + "\"");
+    return p == std::string::npos ? std::string() : summary.substr(p + key.size() + 4, 12);
+  };
+  EXPECT_EQ(value("failed").substr(0, 4), "true");
+  EXPECT_EQ(value("boom_submerged").substr(0, 4), "true");
+  EXPECT_EQ(value("boom_lost").substr(0, 4), "true");
+  EXPECT_NE(summary.find("\"submergence\""), std::string::npos) << summary;
+  const double t_end = std::stod(value("simulated_time")), t_sub = std::stod(value("submergence_time"));
+  EXPECT_LT(t_end, 8.0);      // ended at the bottom, not at time.end
+  EXPECT_LT(t_sub, t_end);    // under water before it reached the bottom
+  fs::remove_all(d);
+}
+
 TEST(Run, MeasureInterpolatesSnapshots) {
   const std::string d = tmp("measure");
   ASSERT_EQ(sh("run " + src("cases/validation/hydrostatic.toml") + " --out " + d +

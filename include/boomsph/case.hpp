@@ -92,6 +92,9 @@ struct BoomDef {
 struct FailureDef {
   double threshold = 0.05;   // escaped fraction
   double transient = -1;     // ignore escape before this time (default: ramp + 2 s)
+  double submergence = -1;   // the boom is submerged when its top is this far below the still
+                             // waterline (m; default: its design freeboard)
+  double submergence_time = 1.0;  // ... for this long (s): then it has failed by submergence
 };
 
 struct Case {

@@ -39,12 +39,23 @@ public:
   /// Modes that account for at least 10% of the classified escaped oil, largest first.
   std::vector<std::string> modes() const;
   bool failed() const { return failure_time_ >= 0; }
+  /// Failure by submergence: the boom's top stayed more than failure.submergence below the
+  /// still waterline for failure.submergence_time (from the time it went under), or the boom
+  /// sank to the flume bottom.
+  bool submerged() const { return submerged_time_ >= 0; }
+  double submerged_time() const { return submerged_time_; }
+  /// The boom's lowest point came within two particle spacings of the flume bottom: the run ends
+  /// (nothing holds a boom up there; it would be pushed through the bottom).
+  bool boom_lost() const { return boom_lost_; }
 
   // checkpointing
   std::vector<std::uint8_t> crossed;  // by particle id
   std::array<double, kFailureModes> mode_volume_{};
   double escaped_late_ = 0, t_contact_ = -1, failure_time_ = -1;
   double escaped_early_ = 0;  // crossed before the end of the initial transient
+  double submerged_time_ = -1;
+  double under_since_ = -1;  // the boom's top has been below the submergence depth since then
+  bool boom_lost_ = false;
 
 private:
   bool active_ = false;

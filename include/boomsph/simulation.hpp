@@ -27,6 +27,7 @@ struct Body {
   double draft = 0;          // depth of the lowest point below the design waterline
   double x_trail_local = 0;  // largest body-frame x (trailing edge)
   double y_skirt_local = 0;  // body-frame y of the skirt's lowest point
+  double y_top_local = 0;    // body-frame y of the boom's highest point (its freeboard at rest)
 };
 
 /// Per-particle factors recomputed before each interaction loop (not part of the state).
