@@ -27,6 +27,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "boomsph/cairo_canvas.hpp"
 #include "boomsph/case.hpp"
 #include "boomsph/error.hpp"
 #include "boomsph/output.hpp"
@@ -323,13 +324,8 @@ cairo_status_t png_append(void* closure, const unsigned char* data, unsigned int
   return CAIRO_STATUS_SUCCESS;
 }
 
-struct CairoScratch {  // a tiny surface to measure text on
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 4, 4);
-  cairo_t* cr = cairo_create(surf);
-  ~CairoScratch() {
-    cairo_destroy(cr);
-    cairo_surface_destroy(surf);
-  }
+struct CairoScratch : CairoCanvas {  // a tiny surface to measure text on
+  CairoScratch() : CairoCanvas(4, 4) {}
 };
 
 }  // namespace
@@ -361,21 +357,12 @@ std::string render_png_data(const PictureInput& in, const PictureOptions& opt) {
     CairoScratch sc;
     L = make_layout(sc.cr, in, opt);
   }
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, L.W, L.H);
-  if (cairo_surface_status(surf) != CAIRO_STATUS_SUCCESS) {
-    const std::string why = cairo_status_to_string(cairo_surface_status(surf));
-    cairo_surface_destroy(surf);
-    throw IoError(fmt::format("cannot create a {}x{} picture: {}", L.W, L.H, why));
-  }
-  cairo_t* cr = cairo_create(surf);
-  struct Guard {
-    cairo_surface_t* s;
-    cairo_t* c;
-    ~Guard() {
-      cairo_destroy(c);
-      cairo_surface_destroy(s);
-    }
-  } guard{surf, cr};
+  CairoCanvas canvas(L.W, L.H);
+  cairo_surface_t* surf = canvas.surf;
+  cairo_t* cr = canvas.cr;
+  if (!canvas.ok())
+    throw IoError(fmt::format("cannot create a {}x{} picture: {}", L.W, L.H,
+                              cairo_status_to_string(cairo_surface_status(surf))));
 
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);

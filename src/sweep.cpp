@@ -13,6 +13,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "boomsph/cairo_canvas.hpp"
 #include "boomsph/case.hpp"
 #include "boomsph/error.hpp"
 #include "boomsph/output.hpp"
@@ -286,17 +287,10 @@ void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunO
   const int cw = std::clamp(700 / nx, 40, 110), ch = std::clamp(500 / ny, 34, 80);
   const int left = 120, top = 60, bottom = 155, right = 40;
   const int W = std::max(left + nx * cw + right, 820), H = top + ny * ch + bottom;
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
-  cairo_t* cr = cairo_create(surf);
-  struct Guard {
-    cairo_surface_t* s;
-    cairo_t* c;
-    ~Guard() {
-      cairo_destroy(c);
-      cairo_surface_destroy(s);
-    }
-  } guard{surf, cr};
-  if (cairo_surface_status(surf) != CAIRO_STATUS_SUCCESS)
+  CairoCanvas canvas(W, H);
+  cairo_surface_t* surf = canvas.surf;
+  cairo_t* cr = canvas.cr;
+  if (!canvas.ok())
     throw IoError(fmt::format("{}: cannot create a {}x{} picture", path, W, H));
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);

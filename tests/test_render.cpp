@@ -19,6 +19,8 @@
 #include "boomsph/output.hpp"
 #include "boomsph/render.hpp"
 
+#include "test_util.hpp"
+
 namespace fs = std::filesystem;
 using namespace boomsph;
 
@@ -39,12 +41,7 @@ struct TempDir {
   }
 };
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tu::slurp;
 
 // A scene: a tank with water, two oils on top, walls and a small body.
 struct Scene {

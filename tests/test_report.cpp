@@ -16,6 +16,8 @@
 #include "boomsph/report.hpp"
 #include "boomsph/simulation.hpp"
 
+#include "test_util.hpp"
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 using namespace boomsph;
@@ -35,17 +37,8 @@ struct TempDir {
   }
 };
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void put(const std::string& p, const std::string& text) {
-  fs::create_directories(fs::path(p).parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
+using tu::put;
+using tu::slurp;
 
 int sh(const std::string& cmd) {
   const int rc = std::system(cmd.c_str());

@@ -11,6 +11,8 @@
 #include "boomsph/error.hpp"
 #include "boomsph/sweep.hpp"
 
+#include "test_util.hpp"
+
 namespace fs = std::filesystem;
 using namespace boomsph;
 
@@ -29,17 +31,8 @@ struct TempDir {
   }
 };
 
-void put(const std::string& path, const std::string& text) {
-  fs::create_directories(fs::path(path).parent_path());
-  std::ofstream(path) << text;
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tu::put;
+using tu::slurp;
 
 }  // namespace
 

@@ -12,15 +12,12 @@
 
 #include "boomsph/output.hpp"
 
+#include "test_util.hpp"
+
 namespace vt {
 
-inline std::string source(const std::string& rel) { return std::string(BOOMSPH_SOURCE_DIR) + "/" + rel; }
-
-inline std::string temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("boomsph-test-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  return d.string();
-}
+inline std::string source(const std::string& rel) { return tu::source(rel); }
+inline std::string temp_dir(const std::string& name) { return tu::scratch("boomsph-test-", name); }
 
 /// Run `boomsph <args>`; returns the exit status.
 inline int boomsph(const std::string& args) {

@@ -13,25 +13,18 @@
 
 #include "boomsph/output.hpp"
 
+#include "test_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-std::string src(const std::string& rel) { return std::string(BOOMSPH_SOURCE_DIR) + "/" + rel; }
-std::string tmp(const std::string& n) {
-  const auto d = fs::temp_directory_path() / ("boomsph-run-" + n + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d.string();
-}
+std::string src(const std::string& rel) { return tu::source(rel); }
+std::string tmp(const std::string& n) { return tu::scratch("boomsph-run-", n); }
 int sh(const std::string& args) {
   const int rc = std::system((std::string(BOOMSPH_EXE) + " " + args + " > /dev/null 2>&1").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 255;
 }
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tu::slurp;
 // A small flume run with every moving part: flap, inlet, absorber, towed heaving boom.
 const std::string kFlume = " --no-progress --set resolution.dx=0.15 --set time.end=0.4 --set time.output_interval=0.1 "
                            "--set boom.x0=9.0 --set output.pictures=[]";

@@ -14,22 +14,15 @@
 #include <string>
 #include <vector>
 
+#include "test_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string src(const std::string& rel) { return std::string(BOOMSPH_SOURCE_DIR) + "/" + rel; }
-std::string tmp(const std::string& n) {
-  const auto d = fs::temp_directory_path() / ("boomsph-sweep-" + n + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d.string();
-}
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string src(const std::string& rel) { return tu::source(rel); }
+std::string tmp(const std::string& n) { return tu::scratch("boomsph-sweep-", n); }
+using tu::slurp;
 /// Run a command line; its standard output and error go to `log`. Returns the exit status.
 int sh(const std::string& cmd, const std::string& log) {
   const int rc = std::system(("export OMP_WAIT_POLICY=passive; " + cmd + " > " + log + " 2>&1").c_str());
