@@ -498,6 +498,12 @@ Case build(const toml::table& root, const std::string& file) {
       c.absorber.Cf = 100.0 * std::pow(c.absorber.d * std::sqrt(n / c.absorber.Kp), -1.5);            // (26)
       c.absorber.Kp = s.positive("Kp", c.absorber.Kp);
       c.absorber.Cf = s.nonneg("Cf", c.absorber.Cf);
+      const std::string pr = s.str("profile", "uniform");
+      if (pr == "uniform") c.absorber.profile = AbsorberDef::Profile::Uniform;
+      else if (pr == "ramp") c.absorber.profile = AbsorberDef::Profile::Ramp;
+      else s.fail("profile", "must be \"uniform\" or \"ramp\"");
+      c.absorber.ramp_power = s.in_range("ramp_power", 2.0, 0.5, 8.0);
+      c.absorber.scale = s.in_range("scale", 1.0, 1e-6, 1e3);
     }
     s.finish();
   }

@@ -300,8 +300,13 @@ std::string parameters_html(const Case& c, const json& summary) {
     s += row("Wave maker", fmt::format("flap, θ(t) = {}° sin(2πt / {} s)", num(c.wavemaker.amplitude_deg),
                                        num(c.wavemaker.period)));
   if (c.absorber.enabled)
-    s += row("Porous absorber", fmt::format("x ∈ [{}, {}] m, d = {} m, n<sub>w</sub> = {}", num(c.absorber.x0),
-                                            num(c.absorber.x1), num(c.absorber.d), num(c.absorber.n_w)));
+    s += row("Porous absorber",
+             fmt::format("x ∈ [{}, {}] m, d = {} m, n<sub>w</sub> = {}", num(c.absorber.x0), num(c.absorber.x1),
+                         num(c.absorber.d), num(c.absorber.n_w)) +
+                 (c.absorber.profile == AbsorberDef::Profile::Ramp
+                      ? fmt::format(", drag ramped as ((x − x0)/(x1 − x0))<sup>{}</sup>", num(c.absorber.ramp_power))
+                      : std::string()) +
+                 (c.absorber.scale != 1.0 ? fmt::format(", drag × {}", num(c.absorber.scale)) : std::string()));
   if (c.inlet.enabled) {
     const std::string ph = c.inlet.phase >= 0 && c.inlet.phase < static_cast<int>(c.phases.size())
                                ? c.phases[static_cast<std::size_t>(c.inlet.phase)].name

@@ -250,7 +250,6 @@ static void force_pass(const PassData& d, bool wall_reactions) {
   const bool extrapolated = wp_mode == Case::WallPressure::Extrapolated;
   const double gvx = cs.gravity[0], gvy = cs.gravity[1];
   const bool absorber = cs.absorber.enabled;
-  const double ab0 = cs.absorber.x0, ab1 = cs.absorber.x1;
   const double* X = P.x.data();
   const double* Y = P.y.data();
   const double* VX = P.vx.data();
@@ -359,11 +358,11 @@ static void force_pass(const PassData& d, bool wall_reactions) {
       }
       ax += pscale * apx + gxg;
       ay += pscale * apy + gyg;
-      if (absorber && xa >= ab0 && xa <= ab1) {
+      if (const double wab = absorber ? cs.absorber.weight(xa) : 0.0; wab > 0) {
         const auto fd = terms::porous_drag(d.nu[static_cast<std::size_t>(pha)], cs.absorber.n_w, cs.absorber.Kp,
                                            cs.absorber.Cf, vxa, vya);
-        ax += fd.x;
-        ay += fd.y;
+        ax += wab * fd.x;
+        ay += wab * fd.y;
       }
       P.ax[a] = ax;
       P.ay[a] = ay;
@@ -637,10 +636,10 @@ double Simulation::compute_dt() const {
     vmax = std::max(vmax, v);
     amax = std::max(amax, std::sqrt(P_.ax[i] * P_.ax[i] + P_.ay[i] * P_.ay[i]));
     numax = std::max(numax, nu_[static_cast<std::size_t>(P_.phase[i])] + P_.nut[i]);
-    if (absorber && P_.x[i] >= case_.absorber.x0 && P_.x[i] <= case_.absorber.x1)
-      kmax = std::max(kmax, nu_[static_cast<std::size_t>(P_.phase[i])] * case_.absorber.n_w / case_.absorber.Kp +
-                                case_.absorber.Cf * case_.absorber.n_w * case_.absorber.n_w /
-                                    std::sqrt(case_.absorber.Kp) * v);
+    if (const double wab = absorber ? case_.absorber.weight(P_.x[i]) : 0.0; wab > 0)
+      kmax = std::max(kmax, wab * (nu_[static_cast<std::size_t>(P_.phase[i])] * case_.absorber.n_w / case_.absorber.Kp +
+                                   case_.absorber.Cf * case_.absorber.n_w * case_.absorber.n_w /
+                                       std::sqrt(case_.absorber.Kp) * v));
   }
   for (const auto& b : bodies_) vmax = std::max(vmax, std::hypot(b.vx, b.vy));
   const double h = K_.h;

@@ -25,6 +25,9 @@ constexpr double kMaxSeconds = 1.0;
 // What the message must name where the generic "file:N" is not enough (or not there: errors found
 // when the particles are built, or a section that is missing altogether).
 const std::map<std::string, std::string> kExpected = {
+    {"absorber_bad_profile", "absorber.profile"},
+    {"absorber_ramp_power_zero", "absorber.ramp_power"},
+    {"absorber_scale_negative", "absorber.scale"},
     {"absorber_x1_below_x0", "absorber.x1"},
     {"array_where_table", "'physics'"},
     {"bad_kernel_name", "kernel.type"},

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "boomsph/case.hpp"
 #include "boomsph/kernel.hpp"
 #include "boomsph/physics.hpp"
 
@@ -143,6 +144,27 @@ TEST(Terms, EquationOfStateAndPorousDrag) {
   // nu n / Kp u + Cf n^2 / sqrt(Kp) |u| u  =  0.5*0.1 + 0.5*0.25/1e-3*0.01
   EXPECT_NEAR(d.x, -(0.05 + 1.25), 1e-12);
   EXPECT_EQ(d.y, 0.0);
+}
+
+TEST(Terms, AbsorberWeight) {
+  AbsorberDef ab;
+  ab.enabled = true;
+  ab.x0 = 10.0, ab.x1 = 16.0;
+  // the paper's uniform layer: the drag of (24) in full on [x0, x1], nothing outside
+  EXPECT_EQ(ab.weight(9.999), 0.0);
+  EXPECT_EQ(ab.weight(10.0), 1.0);
+  EXPECT_EQ(ab.weight(13.0), 1.0);
+  EXPECT_EQ(ab.weight(16.0), 1.0);
+  EXPECT_EQ(ab.weight(16.001), 0.0);
+  ab.profile = AbsorberDef::Profile::Ramp;
+  ab.ramp_power = 2.0;
+  ab.scale = 0.5;
+  EXPECT_EQ(ab.weight(10.0), 0.0);
+  EXPECT_NEAR(ab.weight(13.0), 0.5 * 0.25, 1e-15);
+  EXPECT_NEAR(ab.weight(16.0), 0.5, 1e-15);
+  EXPECT_EQ(ab.weight(16.001), 0.0);
+  ab.enabled = false;
+  EXPECT_EQ(ab.weight(13.0), 0.0);
 }
 
 TEST(Terms, SmagorinskyStress) {

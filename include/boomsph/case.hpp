@@ -1,6 +1,7 @@
 #pragma once
 // A case: everything a run needs, read from a TOML case file (docs/case-format.md).
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -60,10 +61,22 @@ struct WaveMakerDef {
 };
 
 struct AbsorberDef {
+  enum class Profile { Uniform, Ramp };
   bool enabled = false;
   double x0 = 16.0, x1 = 18.0;
   double d = 0.05, n_w = 0.5;  // grain size, porosity
   double Kp = 0, Cf = 0;       // from (25)-(26)
+  Profile profile = Profile::Uniform;  // the paper's layer: the drag of (24) in full over [x0, x1]
+  double ramp_power = 2.0;             // Ramp: the drag grows as ((x - x0) / (x1 - x0))^ramp_power
+  double scale = 1.0;                  // a factor on the drag
+
+  /// The factor on the drag of (24) for a fluid particle at x: 0 outside [x0, x1]; inside,
+  /// `scale` (Uniform) or `scale` ((x - x0) / (x1 - x0))^ramp_power (Ramp).
+  double weight(double x) const {
+    if (!enabled || !(x >= x0 && x <= x1)) return 0.0;
+    if (profile == Profile::Uniform) return scale;
+    return scale * std::pow((x - x0) / (x1 - x0), ramp_power);
+  }
 };
 
 struct InletDef {
