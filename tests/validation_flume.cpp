@@ -94,17 +94,22 @@ struct WaveResult {
 //   1976 for two gauges; Mansard & Funke 1980 for more).
 WaveResult wave_analysis(const vt::Csv& csv, double T, double t0, int periods);
 
-WaveResult wavemaker_run(double T, double t0, int periods, const std::vector<std::string>& extra,
-                         const std::string& name) {
+// The gauges' records of wavemaker.toml at period T up to time `end`, with the given overrides.
+vt::Csv wavemaker_series(double T, double end, const std::vector<std::string>& extra, const std::string& name) {
   const std::string out = vt::temp_dir(name);
   std::string args = "run " + vt::source("cases/validation/wavemaker.toml") + " --out " + out +
                      " --no-progress --set wavemaker.period=" + std::to_string(T) +
-                     " --set time.end=" + std::to_string(t0 + periods * T + 0.05);
+                     " --set time.end=" + std::to_string(end);
   for (const auto& e : extra) args += " --set " + e;
   EXPECT_EQ(vt::boomsph(args), 0) << args;
-  const auto csv = vt::read_csv(out + "/timeseries.csv");
+  auto csv = vt::read_csv(out + "/timeseries.csv");
   std::filesystem::remove_all(out);
-  return wave_analysis(csv, T, t0, periods);
+  return csv;
+}
+
+WaveResult wavemaker_run(double T, double t0, int periods, const std::vector<std::string>& extra,
+                         const std::string& name) {
+  return wave_analysis(wavemaker_series(T, t0 + periods * T + 0.05, extra, name), T, t0, periods);
 }
 
 WaveResult wave_analysis(const vt::Csv& csv, double T, double t0, int periods) {
@@ -190,15 +195,46 @@ void check_wave_height(double T, double t0) {
 TEST(Validation, WaveMakerHeightPeriod2s) { check_wave_height(2.0, 7.0); }
 TEST(Validation, WaveMakerHeightPeriod2p5s) { check_wave_height(2.5, 5.0); }
 
-// The porous absorber (24)-(26) with the paper's d = 0.05 m, n_w = 0.5 (K_p = 1.0e-6,
-// C_f = 0.5) over 2 m: reflected amplitude below 10% of the incident one, by the separation
-// above and by the envelope, Kr = (Hmax - Hmin) / (Hmax + Hmin) over the gauges (Ursell et al.
-// 1960). A 12 m flume (absorber at [10, 12]) so that the reflected wave is established at the
-// gauges by t = 10 s, before the wave it sends back from the flap returns (about 14.5 s at 4 m).
+// The porous absorber (24)-(26): reflected amplitude below 10% of the incident one, by the
+// separation above (least squares over gauges 4-8 m) and by the envelope, Kr = (Hmax - Hmin) /
+// (Hmax + Hmin) over the gauges (Ursell et al. 1960).
+//
+// The graded layer (`absorber.profile = "ramp"`): the paper's d = 0.05 m, n_w = 0.5 (K_p =
+// 1.0e-6, C_f = 0.5), the drag of (24) times 0.3 ((x - x0) / 6 m)^2 over [9, 15] m (about one
+// wavelength at T = 2 s, 0.66 of one at 2.5 s) at the end of a 15 m flume. At x1 the drag is
+// 0.15 + 36 |u| 1/s, omega = pi 1/s at |u| = 0.08 m/s. Sound speed 50 m/s as in the wave-height
+// tests. Measured: Kr (fit) 0.014-0.048, envelope 0.046-0.067 in these four windows; 384 s of CPU
+// time for the two tests on one thread. Each period is tested over two windows of two
+// periods that start once the wave reflected at x1 = 15 m can be back at the gauges (group
+// speed 1.64 m/s at T = 2 s, 2.23 m/s at 2.5 s: the group leaving the flap at t = 0 is back at
+// 4 m by 15.9 s and 11.7 s). Waves that the flap sends back again travel toward the layer and
+// count as incident, so later windows are as good as earlier ones once the reflection is
+// steady. docs/validation.md gives every window from 8 s on.
+void check_absorber(double T, double t0, const std::string& name) {
+  const int periods = 2, windows = 2;
+  const vt::Csv csv = wavemaker_series(T, t0 + windows * periods * T + 0.05,
+                                       {"physics.sound_speed=50.0", "flume.length=15.0", "absorber.x0=9.0",
+                                        "absorber.x1=15.0", "absorber.profile=\"ramp\"", "absorber.ramp_power=2.0",
+                                        "absorber.scale=0.3"},
+                                       name);
+  for (int w = 0; w < windows; ++w) {
+    const double t = t0 + w * periods * T;
+    const WaveResult r = wave_analysis(csv, T, t, periods);
+    EXPECT_LT(r.Kr, 0.10) << "T = " << T << " s, window from " << t << " s: separation over gauges 4-8 m";
+    EXPECT_LT(r.Kr_envelope, 0.10) << "T = " << T << " s, window from " << t << " s: envelope over gauges 4-8 m";
+  }
+}
+
+TEST(Validation, AbsorberReflectionPeriod2s) { check_absorber(2.0, 16.0, "absorber-2"); }
+TEST(Validation, AbsorberReflectionPeriod2p5s) { check_absorber(2.5, 12.5, "absorber-2.5"); }
+
+// The paper's uniform layer, d = 0.05 m and n_w = 0.5 over the last 2 m, in a 12 m flume
+// (absorber at [10, 12]) so that the reflected wave is established at the gauges by t = 10 s,
+// before the wave it sends back from the flap returns (about 14.5 s at 4 m).
 // DISABLED: the layer reflects Kr = 0.3-0.47 at T = 2 s and 0.28-0.41 at 2.5 s
 // (docs/validation.md): its drag, 0.5 + 121 |u| 1/s, is ten times the wave frequency, so the
 // layer's face acts much like a wall. Run it with --gtest_also_run_disabled_tests.
-TEST(Validation, DISABLED_AbsorberReflection) {
+TEST(Validation, DISABLED_AbsorberReflectionPaperLayer) {
   const WaveResult r = wavemaker_run(2.0, 10.0, 2, {"flume.length=12.0", "absorber.x0=10.0", "absorber.x1=12.0"},
                                      "absorber");
   EXPECT_LT(r.Kr, 0.10) << "separation (least squares over gauges 4-8 m)";
