@@ -74,7 +74,8 @@ gtest_discover_tests(boomsph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 # Validation against theory and experiment: whole runs of cases/validation at CI resolution.
 # Labelled "slow": the sanitizer preset leaves them out.
 file(GLOB BOOMSPH_VALIDATION CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/validation_*.cpp)
-if(BOOMSPH_VALIDATION)
+# Not built with the sanitizers: their CI run leaves the slow label out anyway.
+if(BOOMSPH_VALIDATION AND NOT BOOMSPH_SANITIZE)
   add_executable(boomsph_validation ${BOOMSPH_VALIDATION})
   target_compile_options(boomsph_validation PRIVATE ${BOOMSPH_WARN})
   target_link_libraries(boomsph_validation PRIVATE boomsph_lib GTest::gtest GTest::gtest_main)

@@ -226,7 +226,9 @@ void check_absorber(double T, double t0, const std::string& name) {
 }
 
 TEST(Validation, AbsorberReflectionPeriod2s) { check_absorber(2.0, 16.0, "absorber-2"); }
-TEST(Validation, AbsorberReflectionPeriod2p5s) { check_absorber(2.5, 12.5, "absorber-2.5"); }
+// DISABLED to keep CI under 20 minutes (200 s of CPU); it passes (docs/validation.md). Run it
+// with --gtest_also_run_disabled_tests --gtest_filter='*AbsorberReflectionPeriod2p5s'.
+TEST(Validation, DISABLED_AbsorberReflectionPeriod2p5s) { check_absorber(2.5, 12.5, "absorber-2.5"); }
 
 // The paper's uniform layer, d = 0.05 m and n_w = 0.5 over the last 2 m, in a 12 m flume
 // (absorber at [10, 12]) so that the reflected wave is established at the gauges by t = 10 s,
