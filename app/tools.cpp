@@ -57,7 +57,7 @@ const std::vector<PaperRun>& paper_runs() {
 }
 
 int cmd_paper(const std::string& out, const std::string& cases_dir, const std::vector<std::string>& sets, int jobs,
-              const std::vector<std::string>& only, bool force) {
+              const std::vector<std::string>& only, bool force, int threads_opt) {
   if (!fs::exists(cases_dir)) {
     fmt::print(stderr, "boomsph: error: {}: the paper's case folder is missing (use --cases DIR)\n", cases_dir);
     return 2;
@@ -77,7 +77,7 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
       return 2;
     }
   }
-  const int threads = threads_per_job(jobs);
+  const int threads = threads_opt > 0 ? threads_opt : threads_per_job(jobs);
   fmt::print("boomsph paper: {} runs, {} at a time, {} thread(s) each, into {}\n", todo.size(), jobs, threads, out);
   std::vector<PoolJob> pool;
   for (const auto* r : todo)
@@ -245,6 +245,8 @@ void add_tool_subcommands(CLI::App& app, int& threads) {
   g_paper->add_option("--jobs", o.paper_jobs, "Runs at once (default: one per core)");
   g_paper->add_option("--only", o.paper_only, "Run only these (e.g. fig5-u07)");
   g_paper->add_option("--cases", o.paper_cases, "Folder holding the paper's case files");
+  g_paper->add_option("--threads", threads, "OpenMP threads per run (default: the cores shared among the runs)")
+      ->check(CLI::Range(1, 1024));
   g_paper->add_flag("--force", o.paper_force,
                     "Run every case afresh (default: keep runs that finished with the same settings, resume stopped ones)");
   g_bench = app.add_subcommand("bench", "Time a case for S steps after a warm-up; writes bench.json");
@@ -259,7 +261,7 @@ void add_tool_subcommands(CLI::App& app, int& threads) {
 
 int run_tool_subcommands(CLI::App&, int threads) {
   auto& o = g_opts;
-  if (g_paper && *g_paper) return cmd_paper(o.paper_out, o.paper_cases, o.paper_sets, o.paper_jobs, o.paper_only, o.paper_force);
+  if (g_paper && *g_paper) return cmd_paper(o.paper_out, o.paper_cases, o.paper_sets, o.paper_jobs, o.paper_only, o.paper_force, threads);
   if (g_bench && *g_bench) return cmd_bench(o.bench_case, o.bench_sets, o.bench_steps, o.bench_warmup, threads, o.bench_out);
   const int rc = run_sweep_subcommands(threads);
   return rc >= 0 ? rc : 2;
