@@ -180,8 +180,10 @@ TEST(Run, MeasureInterpolatesSnapshots) {
 
 TEST(Run, PaperCommandWritesItsTables) {
   const std::string d = tmp("paper");
-  ASSERT_EQ(sh("paper --out " + d + " --only fig5-u03 --only fig6-plus30 --jobs 2 --set resolution.dx=0.25 "
+  ASSERT_EQ(sh("paper --out " + d + " --only fig5-u03 --only fig6-plus30 --jobs 2 --threads 2 --set resolution.dx=0.25 "
                "--set time.end=0.2 --set output.pictures=[]"), 0);
+  // --threads sets each run's OpenMP threads (the default would share the cores among the 2 runs)
+  EXPECT_NE(slurp(d + "/fig5-u03/summary.json").find("\"threads\": 2"), std::string::npos);
   for (const char* f : {"paper.md", "paper.json", "index.html", "fig5-u03/summary.json", "fig6-plus30/report.html"})
     EXPECT_TRUE(fs::exists(d + "/" + f)) << f;
   const std::string md = slurp(d + "/paper.md");
