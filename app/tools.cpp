@@ -121,19 +121,22 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
       const bool failed = s["failed"].get<bool>();
       const auto modes = s.value("failure_mode", std::vector<std::string>{});
       for (const auto& m : modes) modes_s += (modes_s.empty() ? "" : ", ") + m;
-      ours = failed ? "fails" : "contained";
-      agrees = failed == r->paper_failed ? "yes" : "**no**";
+      // a run in which the oil never came near the boom says nothing about containment
+      const bool contact = failed || (s.contains("transient_end") && !s["transient_end"].is_null());
+      ours = failed ? "fails" : contact ? "contained" : "no contact (the oil never reached the boom)";
+      agrees = !contact ? "no verdict" : failed == r->paper_failed ? "yes" : "**no**";
       j["failed"] = failed;
+      j["oil_reached_boom"] = contact;
       j["failure_mode"] = modes;
       j["oil_escaped_fraction"] = s.value("oil_escaped_fraction", 0.0);
       j["failure_time"] = s.value("failure_time", json(nullptr));
       j["wall_seconds"] = s.value("wall_seconds", 0.0);
-      j["agrees"] = failed == r->paper_failed;
+      j["agrees"] = contact ? json(failed == r->paper_failed) : json(nullptr);
       info.failed = failed;
       info.modes = modes;
       info.escaped_fraction = s.value("oil_escaped_fraction", 0.0);
       info.wall_seconds = s.value("wall_seconds", 0.0);
-      info.our_outcome = failed ? "fails (" + modes_s + ")" : "contained";
+      info.our_outcome = failed ? "fails (" + modes_s + ")" : contact ? "contained" : "no contact: the oil never reached the boom";
       md += fmt::format("| {} {} | {} | {} | {} | {:.3f} | {} | {} | {:.0f} |\n", r->figure, r->side, r->name,
                         r->paper_outcome, ours, info.escaped_fraction, modes_s.empty() ? "—" : modes_s, agrees,
                         info.wall_seconds);
@@ -147,7 +150,9 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   }
   md += "\nSettings: ";
   md += sets.empty() ? std::string("the paper's (cases/paper)") : fmt::format("cases/paper with --set {}", fmt::join(sets, " --set "));
-  md += ". A run fails when more than failure.threshold (5%) of the released oil escapes after the initial transient.\n";
+  md += ". A run fails when more than failure.threshold (5%) of the released oil escapes after the initial transient,\n"
+        "which starts when an oil particle first comes within failure.contact_distance (0.5 m) of the boom's face;\n"
+        "a run in which none ever does has no verdict (\"no contact\").\n";
   md += "Where boomsph differs from the paper, docs/paper.md discusses why.\n";
   write_file_atomic(out + "/paper.md", md);
   write_file_atomic(out + "/paper.json", json{{"runs", pj}, {"overrides", sets}}.dump(2) + "\n");

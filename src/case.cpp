@@ -572,6 +572,7 @@ Case build(const toml::table& root, const std::string& file) {
     c.failure.transient = s.num("transient", -1);
     if (s.has("submergence")) c.failure.submergence = s.in_range("submergence", 0.0, 0.0, 100.0);
     c.failure.submergence_time = s.in_range("submergence_time", 1.0, 0.0, 1e6);
+    c.failure.contact_distance = s.in_range("contact_distance", 0.5, 1e-6, 100.0);
     s.finish();
   }
   for (auto& s : top.tables("gauges")) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace boomsph {
 
@@ -16,6 +17,10 @@ const char* failure_mode_name(FailureMode m) {
   return "?";
 }
 
+bool boom_meets_oil(double x_face, double x_oil, double contact_distance, double x_source_min) {
+  return x_face - x_oil < contact_distance || x_face <= x_source_min;
+}
+
 OilTracker::OilTracker(const Simulation& sim) {
   const Case& c = sim.config();
   water_ = c.phase_index("water");
@@ -24,6 +29,13 @@ OilTracker::OilTracker(const Simulation& sim) {
   threshold_ = c.failure.threshold;
   for (std::size_t p = 0; p < c.phases.size(); ++p)
     if (static_cast<int>(p) != water_) initial_oil_mass_ += sim.initial_phase_mass(static_cast<int>(p));
+  x_source_min_ = std::numeric_limits<double>::infinity();
+  if (c.inlet.enabled && c.inlet.phase != water_) x_source_min_ = c.inlet.x_center - 0.5 * c.inlet.width;
+  for (const auto& s : c.slicks) {
+    if (s.phase == water_) continue;
+    if (s.is_box) x_source_min_ = std::min(x_source_min_, s.min[0]);
+    for (const auto& v : s.polygon) x_source_min_ = std::min(x_source_min_, v[0]);
+  }
 }
 
 namespace {
@@ -61,7 +73,8 @@ void OilTracker::update(const Simulation& sim) {
     if (!P.is_fluid(i) || P.phase[i] == water_) continue;
     const auto id = static_cast<std::size_t>(P.id[i]);
     if (id >= crossed.size()) crossed.resize(id + 1024, 0);
-    if (t_contact_ < 0 && P.x[i] < x_trail && x_face - P.x[i] < 0.2) t_contact_ = t;
+    if (t_contact_ < 0 && P.x[i] < x_trail && boom_meets_oil(x_face, P.x[i], c.failure.contact_distance, x_source_min_))
+      t_contact_ = t;
     if (!crossed[id] && P.x[i] > x_trail) fresh.push_back(i);
   }
   if (fresh.empty()) return;

@@ -104,10 +104,12 @@ struct BoomDef {
 
 struct FailureDef {
   double threshold = 0.05;   // escaped fraction
-  double transient = -1;     // ignore escape before this time (default: ramp + 2 s)
+  double transient = -1;     // forgive escape this long after the boom meets the oil (s; default 2)
   double submergence = -1;   // the boom is submerged when its top is this far below the still
                              // waterline (m; default: its design freeboard)
   double submergence_time = 1.0;  // ... for this long (s): then it has failed by submergence
+  double contact_distance = 0.5;  // the boom meets the oil when an oil particle is this close in
+                                  // front of its face (m): the transient starts then
 };
 
 struct Case {

@@ -13,6 +13,13 @@ enum class FailureMode { Entrainment = 0, Drainage, CriticalAccumulation, Splash
 constexpr int kFailureModes = 5;
 const char* failure_mode_name(FailureMode m);
 
+/// The boom has met the oil (the forgiven transient starts there), for an oil particle at x_oil
+/// that has not passed the boom's trailing edge: it is within contact_distance of the float's
+/// face x_face (or under the float), or the face has passed x_source_min, the left edge of every
+/// place oil was put (inlet zone, initial slicks): a slick the boom pushes ahead of it without
+/// touching is being held.
+bool boom_meets_oil(double x_face, double x_oil, double contact_distance, double x_source_min);
+
 struct OilAccount {
   double released = 0;      // oil volume (m^2 per metre) created so far, initial slicks included
   double not_released = 0;  // still to come from the inlet
@@ -34,6 +41,8 @@ public:
   double escaped_after_transient() const { return escaped_late_; }
   const std::array<double, kFailureModes>& mode_volume() const { return mode_volume_; }
   double t_contact() const { return t_contact_; }
+  /// Left edge of the places oil is put (inlet zone, initial slicks); +inf without any.
+  double x_source_min() const { return x_source_min_; }
   double failure_time() const { return failure_time_; }
   double escaped_early() const { return escaped_early_; }
   /// Modes that account for at least 10% of the classified escaped oil, largest first.
@@ -63,6 +72,7 @@ private:
   double threshold_ = 0.05;
   int water_ = 0;
   double initial_oil_mass_ = 0;
+  double x_source_min_ = 0;
 };
 
 }  // namespace boomsph
