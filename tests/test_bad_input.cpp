@@ -36,6 +36,7 @@ const std::map<std::string, std::string> kExpected = {
     {"boom_skirt_below_floor", "boom.skirt_length"},
     {"boom_without_flume", "'boom'"},
     {"boom_zero_mass", "boom.mass"},
+    {"failure_contact_distance_zero", "failure.contact_distance"},
     {"box_max_below_min", "fluid[0].max"},
     {"cfl_out_of_range", "time.cfl"},
     {"bad_time_scheme", "time.scheme"},
