@@ -117,7 +117,9 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
     info.paper_outcome = r->paper_outcome;
     info.run_dir = r->name;
     std::string ours = "did not finish", agrees = "n/a", modes_s;
-    if (have && s.contains("failed")) {
+    // a run stopped by a signal also leaves a summary (status "interrupted"): its verdict so far is no result
+    const std::string run_status = have ? s.value("status", std::string()) : std::string();
+    if (have && s.contains("failed") && run_status == "finished") {
       const bool failed = s["failed"].get<bool>();
       const auto modes = s.value("failure_mode", std::vector<std::string>{});
       for (const auto& m : modes) modes_s += (modes_s.empty() ? "" : ", ") + m;
@@ -142,8 +144,10 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
                         info.wall_seconds);
     } else {
       info.our_outcome = "did not finish";
-      md += fmt::format("| {} {} | {} | {} | did not finish (exit {}, see {}.log) | | | n/a | |\n", r->figure, r->side,
-                        r->name, r->paper_outcome, j["exit_status"].get<int>(), r->name);
+      if (!run_status.empty()) j["status"] = run_status;
+      md += fmt::format("| {} {} | {} | {} | did not finish ({}exit {}, see {}.log) | | | n/a | |\n", r->figure, r->side,
+                        r->name, r->paper_outcome, run_status.empty() ? std::string() : run_status + ", ",
+                        j["exit_status"].get<int>(), r->name);
     }
     pj.push_back(j);
     infos.push_back(info);

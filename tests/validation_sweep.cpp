@@ -151,6 +151,22 @@ TEST(Sweep, SigtermStopsTheRunsWithCheckpoints) {
   fs::remove(log);
 }
 
+// A paper run stopped by SIGTERM leaves a summary with status "interrupted" and no verdict: the
+// paper's table says it did not finish rather than reading its "failed": false as contained.
+TEST(Sweep, PaperTableSaysAStoppedRunDidNotFinish) {
+  const std::string d = tmp("paper-stop"), log = d + ".log";
+  const std::string paper = std::string(BOOMSPH_EXE) + " paper --only fig6-plus30 --jobs 1 --threads 1 --out " + d +
+                            " --set resolution.dx=0.2 --set time.end=20 --set output.pictures=[] --set output.snapshots=false";
+  const int rc = sh("(" + paper + " & p=$!; sleep 2; kill -TERM $p; wait $p)", log);
+  EXPECT_NE(rc, 0) << slurp(log);
+  EXPECT_NE(slurp(d + "/fig6-plus30/summary.json").find("\"interrupted\""), std::string::npos);
+  const std::string md = slurp(d + "/paper.md");
+  EXPECT_NE(md.find("| fig6-plus30 | fails (planing) | did not finish (interrupted, exit "), std::string::npos) << md;
+  EXPECT_EQ(md.find("| contained |"), std::string::npos) << md;
+  fs::remove_all(d);
+  fs::remove(log);
+}
+
 TEST(Sweep, CriticalSpeedByBisection) {
   const std::string d = tmp("critical"), log = d + ".log";
   const std::string cmd = std::string(BOOMSPH_EXE) + " --threads 1 critical " + kCase +
