@@ -155,8 +155,9 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   md += "\nSettings: ";
   md += sets.empty() ? std::string("the paper's (cases/paper)") : fmt::format("cases/paper with --set {}", fmt::join(sets, " --set "));
   md += ". A run fails when more than failure.threshold (5%) of the released oil escapes after the initial transient,\n"
-        "which starts when an oil particle first comes within failure.contact_distance (0.5 m) of the boom's face;\n"
-        "a run in which none ever does has no verdict (\"no contact\").\n";
+        "which starts when an oil particle first comes within failure.contact_distance (0.5 m) of the boom's face\n"
+        "or, at the latest, when the face has passed where the oil was put; a run in which neither happens has no\n"
+        "verdict (\"no contact\").\n";
   md += "Where boomsph differs from the paper, docs/paper.md discusses why.\n";
   write_file_atomic(out + "/paper.md", md);
   write_file_atomic(out + "/paper.json", json{{"runs", pj}, {"overrides", sets}}.dump(2) + "\n");
