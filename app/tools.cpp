@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -19,6 +20,7 @@
 #include "boomsph/report.hpp"
 #include "boomsph/runner.hpp"
 #include "boomsph/simulation.hpp"
+#include "boomsph/sweep.hpp"
 #include "pool.hpp"
 
 namespace fs = std::filesystem;
@@ -69,9 +71,10 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
     if (only.empty() || std::find(only.begin(), only.end(), r.name) != only.end()) todo.push_back(&r);
   const std::vector<const PaperRun*> requested = todo;
   // load each case first: a bad --set fails before anything runs
+  std::map<std::string, double> threshold;  // failure.threshold, for reading a run that did not finish
   for (const auto* r : todo) {
     try {
-      load_case(cases_dir + "/" + r->name + ".toml", sets);
+      threshold[r->name] = load_case(cases_dir + "/" + r->name + ".toml", sets).failure.threshold;
     } catch (const CaseError& e) {
       fmt::print(stderr, "boomsph: error: {}\n", e.what());
       return 2;
@@ -99,16 +102,6 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
     j["paper_outcome"] = r->paper_outcome;
     j["paper_failed"] = r->paper_failed;
     j["exit_status"] = status.count(r->name) ? status[r->name] : -1;
-    json s;
-    std::ifstream in(out + "/" + r->name + "/summary.json");
-    bool have = false;
-    if (in) {
-      try {
-        in >> s;
-        have = true;
-      } catch (const json::exception&) {
-      }
-    }
     PaperRunInfo info;
     info.name = r->name;
     info.figure = r->figure;
@@ -116,38 +109,39 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
     info.caption = r->caption;
     info.paper_outcome = r->paper_outcome;
     info.run_dir = r->name;
-    std::string ours = "did not finish", agrees = "n/a", modes_s;
-    // a run stopped by a signal also leaves a summary (status "interrupted"): its verdict so far is no result
-    const std::string run_status = have ? s.value("status", std::string()) : std::string();
-    if (have && s.contains("failed") && run_status == "finished") {
-      const bool failed = s["failed"].get<bool>();
-      const auto modes = s.value("failure_mode", std::vector<std::string>{});
-      for (const auto& m : modes) modes_s += (modes_s.empty() ? "" : ", ") + m;
-      // a run in which the oil never came near the boom says nothing about containment
-      const bool contact = failed || (s.contains("transient_end") && !s["transient_end"].is_null());
-      ours = failed ? "fails" : contact ? "contained" : "no contact (the oil never reached the boom)";
-      agrees = !contact ? "no verdict" : failed == r->paper_failed ? "yes" : "**no**";
-      j["failed"] = failed;
-      j["oil_reached_boom"] = contact;
-      j["failure_mode"] = modes;
-      j["oil_escaped_fraction"] = s.value("oil_escaped_fraction", 0.0);
-      j["failure_time"] = s.value("failure_time", json(nullptr));
-      j["wall_seconds"] = s.value("wall_seconds", 0.0);
-      j["agrees"] = contact ? json(failed == r->paper_failed) : json(nullptr);
-      info.failed = failed;
-      info.modes = modes;
-      info.escaped_fraction = s.value("oil_escaped_fraction", 0.0);
-      info.wall_seconds = s.value("wall_seconds", 0.0);
-      info.our_outcome = failed ? "fails (" + modes_s + ")" : contact ? "contained" : "no contact: the oil never reached the boom";
+    // the same reading of a run folder as sweep and critical: a run stopped by a signal (its summary
+    // says "interrupted") has no result, and a finished one in which the oil never reached the
+    // boom has no verdict
+    const RunOutcome o = read_run_outcome(out + "/" + r->name, j["exit_status"].get<int>(), threshold[r->name]);
+    auto finite_or = [](double v, double d) { return std::isfinite(v) ? v : d; };
+    if (o.status == "finished") {
+      std::string modes_s;
+      for (const auto& m : o.modes) modes_s += (modes_s.empty() ? "" : ", ") + m;
+      const int v = o.verdict();  // 1 failed, 0 contained, -1 no contact
+      const std::string ours = v == 1 ? "fails" : v == 0 ? "contained" : "no contact (the oil never reached the boom)";
+      const std::string agrees = v < 0 ? "no verdict" : o.failed == r->paper_failed ? "yes" : "**no**";
+      j["failed"] = o.failed;
+      j["oil_reached_boom"] = v >= 0;
+      j["failure_mode"] = o.modes;
+      j["oil_escaped_fraction"] = finite_or(o.escaped_fraction, 0.0);
+      j["failure_time"] = std::isfinite(o.failure_time) ? json(o.failure_time) : json(nullptr);
+      j["wall_seconds"] = finite_or(o.wall_seconds, 0.0);
+      j["agrees"] = v >= 0 ? json(o.failed == r->paper_failed) : json(nullptr);
+      info.failed = o.failed;
+      info.modes = o.modes;
+      info.escaped_fraction = finite_or(o.escaped_fraction, 0.0);
+      info.wall_seconds = finite_or(o.wall_seconds, 0.0);
+      info.our_outcome = v == 1 ? "fails (" + modes_s + ")" : v == 0 ? "contained" : "no contact: the oil never reached the boom";
       md += fmt::format("| {} {} | {} | {} | {} | {:.3f} | {} | {} | {:.0f} |\n", r->figure, r->side, r->name,
                         r->paper_outcome, ours, info.escaped_fraction, modes_s.empty() ? "—" : modes_s, agrees,
                         info.wall_seconds);
     } else {
       info.our_outcome = "did not finish";
-      if (!run_status.empty()) j["status"] = run_status;
+      const bool known = o.status != "missing";
+      if (known) j["status"] = o.status;
       md += fmt::format("| {} {} | {} | {} | did not finish ({}exit {}, see {}.log) | | | n/a | |\n", r->figure, r->side,
-                        r->name, r->paper_outcome, run_status.empty() ? std::string() : run_status + ", ",
-                        j["exit_status"].get<int>(), r->name);
+                        r->name, r->paper_outcome, known ? o.status + ", " : std::string(), j["exit_status"].get<int>(),
+                        r->name);
     }
     pj.push_back(j);
     infos.push_back(info);
