@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace boomsph {
 
@@ -29,7 +28,6 @@ OilTracker::OilTracker(const Simulation& sim) {
   threshold_ = c.failure.threshold;
   for (std::size_t p = 0; p < c.phases.size(); ++p)
     if (static_cast<int>(p) != water_) initial_oil_mass_ += sim.initial_phase_mass(static_cast<int>(p));
-  x_source_min_ = std::numeric_limits<double>::infinity();
   if (c.inlet.enabled && c.inlet.phase != water_) x_source_min_ = c.inlet.x_center - 0.5 * c.inlet.width;
   for (const auto& s : c.slicks) {
     if (s.phase == water_) continue;

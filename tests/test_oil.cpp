@@ -1,6 +1,6 @@
 // The boom meets the oil (and the forgiven transient starts) when an oil particle first comes
-// within failure.contact_distance in front of the float's face (docs/paper.md, "How failure is
-// decided and named").
+// within failure.contact_distance in front of the float's face, or once the face has passed
+// where the oil was put (docs/paper.md, "When the boom meets the slick").
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -12,10 +12,10 @@ using namespace boomsph;
 
 namespace {
 
-// A short flume with a slick on the water from x = 0.5 m to `slick_x1`, and a boom whose face
-// is at x0 - float_width / 2 = 1.85 m.
-std::string contact_case(double slick_x1, const std::string& failure_keys) {
-  return fmt::format(R"toml(
+// A short flume with the oil `sources` ([[slick]] and [inlet] tables) and a boom whose face is at
+// x0 - float_width / 2 = 1.85 m.
+Case contact_case(const std::string& sources, const std::string& failure_keys = "") {
+  return parse_case(fmt::format(R"toml(
 [case]
 name = "contact"
 [resolution]
@@ -34,10 +34,6 @@ end = 1.0
 length = 3.0
 depth = 0.6
 wall_height = 1.0
-[[slick]]
-phase = "oil"
-min = [0.5, 0.6]
-max = [{}, 0.7]
 [boom]
 x0 = 2.0
 float_width = 0.3
@@ -45,14 +41,21 @@ float_height = 0.2
 skirt_length = 0.2
 [failure]
 {}
+{}
 )toml",
-                     slick_x1, failure_keys);
+                                failure_keys, sources),
+                    "contact.toml");
 }
+
+// A slick on the water from x = 0.5 m to x1.
+std::string slick_to(double x1) { return fmt::format("[[slick]]\nphase = \"oil\"\nmin = [0.5, 0.6]\nmax = [{}, 0.7]\n", x1); }
+
+// An inlet zone of width w centred at x.
+std::string inlet_at(double x, double w) { return fmt::format("[inlet]\nphase = \"oil\"\nx = {}\nwidth = {}\n", x, w); }
 
 // The tracker's contact time after one look at the initial state (-1: no contact).
 double contact_at_start(double slick_x1, const std::string& failure_keys) {
-  const Case c = parse_case(contact_case(slick_x1, failure_keys), "contact.toml");
-  const Simulation sim(c);
+  const Simulation sim(contact_case(slick_to(slick_x1), failure_keys));
   OilTracker oil(sim);
   oil.update(sim);
   return oil.t_contact();
@@ -77,13 +80,7 @@ TEST(OilContact, RuleAndSourceEdge) {
   EXPECT_FALSE(boom_meets_oil(7.6, 6.0, 0.5, 7.5));
   EXPECT_TRUE(boom_meets_oil(7.5, 6.0, 0.5, 7.5));
   // the tracker takes that edge from the initial slick and from the inlet zone
-  const Case slick = parse_case(contact_case(1.5, ""), "contact.toml");
-  EXPECT_DOUBLE_EQ(OilTracker(Simulation(slick)).x_source_min(), 0.5);
-  std::string with_inlet = contact_case(1.5, "");
-  with_inlet += "[inlet]\nphase = \"oil\"\nx = 0.9\nwidth = 0.4\n";
-  EXPECT_DOUBLE_EQ(OilTracker(Simulation(parse_case(with_inlet, "contact.toml"))).x_source_min(), 0.5);
-  std::string inlet_only = contact_case(1.5, "");
-  inlet_only.replace(inlet_only.find("[[slick]]"), inlet_only.find("[boom]") - inlet_only.find("[[slick]]"), "");
-  inlet_only += "[inlet]\nphase = \"oil\"\nx = 1.0\nwidth = 0.4\n";
-  EXPECT_DOUBLE_EQ(OilTracker(Simulation(parse_case(inlet_only, "contact.toml"))).x_source_min(), 0.8);
+  EXPECT_DOUBLE_EQ(OilTracker(Simulation(contact_case(slick_to(1.5)))).x_source_min(), 0.5);
+  EXPECT_DOUBLE_EQ(OilTracker(Simulation(contact_case(slick_to(1.5) + inlet_at(0.9, 0.4)))).x_source_min(), 0.5);
+  EXPECT_DOUBLE_EQ(OilTracker(Simulation(contact_case(inlet_at(1.0, 0.4)))).x_source_min(), 0.8);
 }

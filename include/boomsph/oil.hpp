@@ -2,6 +2,7 @@
 // Oil accounting and boom failure (SPEC 4): where the oil is relative to the boom, and how
 // the oil that escaped got past it.
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -72,7 +73,7 @@ private:
   double threshold_ = 0.05;
   int water_ = 0;
   double initial_oil_mass_ = 0;
-  double x_source_min_ = 0;
+  double x_source_min_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace boomsph
