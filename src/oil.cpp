@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 namespace boomsph {
 
 const char* failure_mode_name(FailureMode m) {
@@ -161,6 +163,22 @@ std::vector<std::string> OilTracker::modes() const {
     if (total > 0 && mode_volume_[static_cast<std::size_t>(k)] >= 0.1 * total)
       out.emplace_back(failure_mode_name(static_cast<FailureMode>(k)));
   return out;
+}
+
+std::string OilTracker::outcome(const OilAccount& a) const {
+  const std::string lost = fmt::format("{:.1f}% of the released oil escaped", 100.0 * a.escaped_fraction);
+  if (failed()) {
+    std::string m;
+    for (const auto& s : modes()) {
+      if (!m.empty()) m += ", ";
+      for (char ch : s) m += ch == '_' ? ' ' : ch;
+    }
+    return fmt::format("the boom failed at t = {:.2f} s ({}); {}", failure_time_, m.empty() ? "mode not named" : m, lost);
+  }
+  if (t_contact_ < 0)
+    return "no verdict: the oil never reached the boom (raise time.end or start the boom nearer); " + lost;
+  return fmt::format("the boom held the oil: {} (it fails beyond {:.3g}% after the initial transient)", lost,
+                     100.0 * threshold_);
 }
 
 }  // namespace boomsph

@@ -423,6 +423,9 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
   const json j = summary_json(sim, oil, st, wall(), threads, "finished");
   write_file_atomic(dir + "/summary.json", j.dump(2) + "\n");
   finish_run_pictures(dir, sim, st.pvd);
+  fmt::print("boomsph: finished at t = {:.4g} s ({} steps, {:.0f} s)", sim.time(), sim.steps(), wall());
+  if (flume) fmt::print(": {}", oil.outcome(oil.account(sim)));
+  fmt::print("\n  results in {} (summary.json, timeseries.csv, report.html)\n", dir);
   return 0;
 }
 

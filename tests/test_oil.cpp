@@ -84,3 +84,25 @@ TEST(OilContact, RuleAndSourceEdge) {
   EXPECT_DOUBLE_EQ(OilTracker(Simulation(contact_case(slick_to(1.5) + inlet_at(0.9, 0.4)))).x_source_min(), 0.5);
   EXPECT_DOUBLE_EQ(OilTracker(Simulation(contact_case(inlet_at(1.0, 0.4)))).x_source_min(), 0.8);
 }
+
+namespace {
+// The verdict line of a finished run, after one look at the initial state.
+std::string outcome_at_start(const std::string& sources) {
+  const Simulation sim(contact_case(sources));
+  OilTracker oil(sim);
+  oil.update(sim);
+  return oil.outcome(oil.account(sim));
+}
+}  // namespace
+
+TEST(OilOutcome, SaysHeldFailedOrNoVerdict) {
+  // oil 0.375 m in front of the face, none behind the boom: held
+  EXPECT_EQ(outcome_at_start(slick_to(1.5)),
+            "the boom held the oil: 0.0% of the released oil escaped (it fails beyond 5% after the initial transient)");
+  // oil 0.675 m away and the face not past it: the boom has not met it
+  EXPECT_EQ(outcome_at_start(slick_to(1.2)).rfind("no verdict: the oil never reached the boom", 0), 0u);
+  // every oil particle behind the trailing edge, above the float's bottom (y = 0.5 m): all of it
+  // crossed at once, over the float
+  EXPECT_EQ(outcome_at_start("[[slick]]\nphase = \"oil\"\nmin = [2.4, 0.6]\nmax = [2.8, 0.7]\n"),
+            "the boom failed at t = 0.00 s (splash over); 100.0% of the released oil escaped");
+}

@@ -49,6 +49,9 @@ public:
   /// Modes that account for at least 10% of the classified escaped oil, largest first.
   std::vector<std::string> modes() const;
   bool failed() const { return failure_time_ >= 0; }
+  /// The verdict in words, for the line a finished run prints: "the boom failed at t = 7.10 s
+  /// (drainage); 89.4% of the released oil escaped", "the boom held the oil: …" or "no verdict: …".
+  std::string outcome(const OilAccount& a) const;
   /// Failure by submergence: the boom's top stayed more than failure.submergence below the
   /// still waterline for failure.submergence_time (from the time it went under), or the boom
   /// sank to the flume bottom.
