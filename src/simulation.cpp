@@ -129,6 +129,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
   const double sup2 = Kc.support() * Kc.support();
   const double h = d.h, eta = 0.01 * h * h;
   const double dcoef = 2.0 * d.cs.delta_sph * h * d.c0;
+  const bool diffusion = dcoef != 0.0;  // without delta-SPH (the paper's cases) its division is skipped
   const double w0 = Kc.W(0.0);
   const double* X = P.x.data();
   const double* Y = P.y.data();
@@ -184,7 +185,7 @@ static long density_pass(const PassData& d, std::vector<double>& gxx, std::vecto
         const bool same = pha == PH[b];
         drho_same += same ? M[b] * ug : 0.0;
         drho_other += same ? 0.0 : Vb * ug;
-        diff += same ? (rhoa - RHO[b]) * (rx * gx + ry * gy) / (r2 + eta) * Vb : 0.0;
+        if (diffusion) diff += same ? (rhoa - RHO[b]) * (rx * gx + ry * gy) / (r2 + eta) * Vb : 0.0;
         if constexpr (WS) ws += Kc.W(r) * Vb;
         moments(Vb, rx, ry, gx, gy, uabx, uaby);
         ++cnt;
