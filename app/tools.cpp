@@ -6,6 +6,7 @@
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -65,7 +66,16 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
     return 2;
   }
   if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  fs::create_directories(out);
+  for (const auto& name : only)
+    if (std::none_of(paper_runs().begin(), paper_runs().end(), [&](const PaperRun& r) { return r.name == name; })) {
+      std::string names;
+      for (const auto& r : paper_runs()) {
+        if (!names.empty()) names += ", ";
+        names += r.name;
+      }
+      fmt::print(stderr, "boomsph: error: --only {}: no such paper run (the runs: {})\n", name, names);
+      return 2;
+    }
   std::vector<const PaperRun*> todo;
   for (const auto& r : paper_runs())
     if (only.empty() || std::find(only.begin(), only.end(), r.name) != only.end()) todo.push_back(&r);
@@ -80,6 +90,7 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
       return 2;
     }
   }
+  fs::create_directories(out);  // only once every case loads: bad input leaves nothing behind
   const int threads = threads_opt > 0 ? threads_opt : threads_per_job(jobs);
   fmt::print("boomsph paper: {} runs, {} at a time, {} thread(s) each, into {}\n", todo.size(), jobs, threads, out);
   std::vector<PoolJob> pool;

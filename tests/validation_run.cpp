@@ -196,6 +196,10 @@ TEST(Run, PaperCommandWritesItsTables) {
   EXPECT_EQ(fs::last_write_time(d + "/fig5-u03/summary.json"), before);
   // a bad --set stops before anything runs
   EXPECT_EQ(sh("paper --out " + d + "-bad --only fig5-u03 --set boom.speed=abc"), 2);
+  EXPECT_FALSE(fs::exists(d + "-bad"));
+  // so does a run name that is not one of the eight
+  EXPECT_EQ(sh("paper --out " + d + "-bad --only fig9-u07"), 2);
+  EXPECT_FALSE(fs::exists(d + "-bad"));
   fs::remove_all(d);
 }
 
