@@ -102,8 +102,8 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   // the tables
   json pj = json::array();
   std::string md = "# The paper's eight runs: Yang & Liu (2013) beside boomsph\n\n";
-  md += "| figure | run | paper | boomsph | escaped fraction | failure modes | agrees | wall time (s) |\n";
-  md += "|---|---|---|---|---|---|---|---|\n";
+  md += "| figure | run | paper | boomsph | failed at t (s) | escaped fraction | failure modes | agrees | wall time (s) |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
   std::vector<PaperRunInfo> infos;
   for (const auto* r : requested) {
     json j;
@@ -143,14 +143,15 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
       info.escaped_fraction = finite_or(o.escaped_fraction, 0.0);
       info.wall_seconds = finite_or(o.wall_seconds, 0.0);
       info.our_outcome = v == 1 ? "fails (" + modes_s + ")" : v == 0 ? "contained" : "no contact: the oil never reached the boom";
-      md += fmt::format("| {} {} | {} | {} | {} | {:.3f} | {} | {} | {:.0f} |\n", r->figure, r->side, r->name,
-                        r->paper_outcome, ours, info.escaped_fraction, modes_s.empty() ? "—" : modes_s, agrees,
+      const std::string when = o.failed && std::isfinite(o.failure_time) ? fmt::format("{:.2f}", o.failure_time) : "—";
+      md += fmt::format("| {} {} | {} | {} | {} | {} | {:.3f} | {} | {} | {:.0f} |\n", r->figure, r->side, r->name,
+                        r->paper_outcome, ours, when, info.escaped_fraction, modes_s.empty() ? "—" : modes_s, agrees,
                         info.wall_seconds);
     } else {
       info.our_outcome = "did not finish";
       const bool known = o.status != "missing";
       if (known) j["status"] = o.status;
-      md += fmt::format("| {} {} | {} | {} | did not finish ({}exit {}, see {}.log) | | | n/a | |\n", r->figure, r->side,
+      md += fmt::format("| {} {} | {} | {} | did not finish ({}exit {}, see {}.log) | | | | n/a | |\n", r->figure, r->side,
                         r->name, r->paper_outcome, known ? o.status + ", " : std::string(), j["exit_status"].get<int>(),
                         r->name);
     }

@@ -187,7 +187,10 @@ TEST(Run, PaperCommandWritesItsTables) {
   for (const char* f : {"paper.md", "paper.json", "index.html", "fig5-u03/summary.json", "fig6-plus30/report.html"})
     EXPECT_TRUE(fs::exists(d + "/" + f)) << f;
   const std::string md = slurp(d + "/paper.md");
-  EXPECT_NE(md.find("| 5 left | fig5-u03 | contained |"), std::string::npos) << md;
+  // the paper's outcome, ours (a 0.2 s run: the boom has not met the oil) and no failure time
+  EXPECT_NE(md.find("| 5 left | fig5-u03 | contained | no contact (the oil never reached the boom) | — |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| boomsph | failed at t (s) |"), std::string::npos) << md;
   EXPECT_NE(md.find("fig6-plus30"), std::string::npos);
   // run again with the same settings: the finished runs are kept, not run again
   const auto before = fs::last_write_time(d + "/fig5-u03/summary.json");
