@@ -176,7 +176,7 @@ std::string OilTracker::outcome(const OilAccount& a) const {
     return fmt::format("the boom failed at t = {:.2f} s ({}); {}", failure_time_, m.empty() ? "mode not named" : m, lost);
   }
   if (t_contact_ < 0)
-    return "no verdict: the oil never reached the boom (raise time.end or start the boom nearer); " + lost;
+    return std::string(kNoContactVerdict) + "; " + lost;
   return fmt::format("the boom held the oil: {} (it fails beyond {:.3g}% after the initial transient)", lost,
                      100.0 * threshold_);
 }

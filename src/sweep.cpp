@@ -1,6 +1,8 @@
 // Sweeps: the grid, one run's outcome, sweep.csv, the failure-envelope picture, draft and Froude number.
 #include "boomsph/sweep.hpp"
 
+#include "boomsph/oil.hpp"
+
 #include <cairo.h>
 #include <fmt/format.h>
 
@@ -143,7 +145,7 @@ std::string RunOutcome::verdict_words() const {
     case 0: return "contained";
     default: break;
   }
-  if (status == "finished") return "no verdict: the oil never reached the boom (raise time.end or start the boom nearer)";
+  if (status == "finished") return kNoContactVerdict;
   if (status == "unstable") return "no verdict: unstable before the oil escaped";
   return "no verdict: " + status;
 }

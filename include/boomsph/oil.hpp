@@ -14,6 +14,11 @@ enum class FailureMode { Entrainment = 0, Drainage, CriticalAccumulation, Splash
 constexpr int kFailureModes = 5;
 const char* failure_mode_name(FailureMode m);
 
+/// The verdict of a finished run in which the boom never met the oil (the run's final line,
+/// boomsph critical's report and critical.json say it in these words).
+inline constexpr const char* kNoContactVerdict =
+    "no verdict: the oil never reached the boom (raise time.end or start the boom nearer)";
+
 /// The boom has met the oil (the forgiven transient starts there), for an oil particle at x_oil
 /// that has not passed the boom's trailing edge: it is within contact_distance of the float's
 /// face x_face (or under the float), or the face has passed x_source_min, the left edge of every
