@@ -167,12 +167,24 @@ int main(int argc, char** argv) {
       ->group("");
 
   // resume
-  auto* res = app.add_subcommand("resume", "Continue a stopped run from its last checkpoint");
+  auto* res = app.add_subcommand("resume", "Continue a stopped run from its last checkpoint (--end: a run, finished or not, to a later time)");
   std::string res_dir;
   long res_stop = 0;
   res->add_option("dir", res_dir, "Run folder")->required();
   res->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   res->add_flag("--no-progress", no_progress, "No progress line");
+  double res_end = 0;
+  res->add_option("--end", res_end,
+                  "Continue the run (stopped or finished) to this simulated time (s) instead of its time.end: a longer tow")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            try {
+              if (std::stod(v) > 0) return std::string();
+            } catch (const std::exception&) {
+            }
+            return "give a simulated time in seconds, greater than 0, not '" + v + "'";
+          },
+          "TIME > 0", ""));
   res->add_option("--stop-after-steps", res_stop, "Testing: stop as if by SIGTERM after N steps")->group("");
 
   // check
@@ -203,7 +215,7 @@ int main(int argc, char** argv) {
     ro.progress = !no_progress;
     return run_case(ro);
   }
-  if (*res) return resume_run(res_dir, threads, !no_progress, res_stop);
+  if (*res) return resume_run(res_dir, threads, !no_progress, res_stop, res_end);
   if (*chk) return cmd_check(chk_case, chk_sets);
   if (*mea) return cmd_measure(mea_dir, mea_points, mea_fields, mea_out);
   return run_tool_subcommands(app, threads);

@@ -494,7 +494,7 @@ int run_case(const RunOptions& opt) {
   });
 }
 
-int resume_run(const std::string& dir, int threads_opt, bool progress, long stop_after_steps) {
+int resume_run(const std::string& dir, int threads_opt, bool progress, long stop_after_steps, double end) {
   return guarded([&] {
     if (threads_opt > 0) omp_set_num_threads(threads_opt);
     std::ifstream in(dir + "/run.json");
@@ -505,7 +505,12 @@ int resume_run(const std::string& dir, int threads_opt, bool progress, long stop
     } catch (const json::exception& e) {
       throw IoError(fmt::format("{}/run.json: unreadable: {}", dir, e.what()));
     }
-    const auto overrides = rj.value("overrides", std::vector<std::string>{});
+    auto overrides = rj.value("overrides", std::vector<std::string>{});
+    if (end > 0) {
+      // a longer run: time.end=END joins the run's overrides (replacing an earlier one)
+      std::erase_if(overrides, [](const std::string& o) { return o.rfind("time.end=", 0) == 0; });
+      overrides.push_back(fmt::format("time.end={}", end));  // shortest exact form
+    }
     Case c = load_case(dir + "/case.toml", overrides);
     c.name = rj.value("case_name", c.name);
     c.file = rj.value("case_file", c.file);
@@ -514,6 +519,18 @@ int resume_run(const std::string& dir, int threads_opt, bool progress, long stop
     RunState st;
     read_checkpoint(dir, sim, oil, st);
     const int threads = threads_opt > 0 ? threads_opt : omp_get_max_threads();
+    if (end > 0) {
+      if (end <= sim.time() * (1 + 1e-9))
+        throw CaseError(fmt::format("--end {:.6g}: the run in {} is already at t = {:.6g} s; give a later time", end,
+                                    dir, sim.time()));
+      if (boom_done(sim) || oil.boom_lost())
+        throw CaseError(fmt::format("--end {:.6g}: the run in {} ended because its boom {} (t = {:.6g} s); a later "
+                                    "time.end cannot continue it",
+                                    end, dir, oil.boom_lost() ? "sank to the flume bottom" : "reached boom.x_end",
+                                    sim.time()));
+      rj["overrides"] = overrides;
+      write_file_atomic(dir + "/run.json", rj.dump(2) + "\n");
+    }
     if (sim.time() >= c.t_end * (1 - 1e-9) || boom_done(sim) || oil.boom_lost()) {
       fmt::print(stderr, "boomsph: {} is already finished (t = {:.6g} s)\n", dir, sim.time());
       return 0;

@@ -76,6 +76,39 @@ TEST(Run, StopAndResumeIsBitIdentical) {
   fs::remove_all(parts);
 }
 
+// A finished run continued to a later time (`resume --end`, a longer tow) ends bit-identical to a
+// run made that long from the start; the longer time.end is recorded in run.json's overrides;
+// an --end that is not after the run's time is refused (exit 2) and leaves the run as it was.
+TEST(Run, ResumeToALaterEndIsBitIdentical) {
+  const std::string whole = tmp("end-whole"), part = tmp("end-part");
+  ASSERT_EQ(sh("run " + src("cases/paper/fig7-waves.toml") + " --out " + whole + kFlume), 0);  // to t = 0.4 s
+  ASSERT_EQ(sh("run " + src("cases/paper/fig7-waves.toml") + " --out " + part + kFlume + " --set time.end=0.2"), 0);
+  ASSERT_NE(slurp(whole + "/timeseries.csv"), slurp(part + "/timeseries.csv"));
+  const std::string csv_before = slurp(part + "/timeseries.csv");
+  EXPECT_EQ(sh("resume " + part + " --no-progress --end 0.2"), 2) << "an --end that is not after the run's time";
+  EXPECT_EQ(sh("resume " + part + " --no-progress --end 0.1"), 2);
+  EXPECT_EQ(slurp(part + "/timeseries.csv"), csv_before) << "a refused --end changed the run";
+  EXPECT_EQ(sh("resume " + part + " --no-progress --end 0.4"), 0);
+  const std::string a = last_snapshot(whole);
+  ASSERT_FALSE(a.empty());
+  EXPECT_TRUE(a == last_snapshot(part)) << "the continued run differs from the longer one";
+  EXPECT_EQ(slurp(whole + "/timeseries.csv"), slurp(part + "/timeseries.csv"));
+  EXPECT_EQ(slurp(whole + "/snapshots.pvd"), slurp(part + "/snapshots.pvd"));
+  const std::string rj = slurp(part + "/run.json");
+  EXPECT_NE(rj.find("\"time.end=0.4\""), std::string::npos) << rj;
+  EXPECT_EQ(rj.find("\"time.end=0.2\""), std::string::npos) << "the earlier time.end is replaced: " << rj;
+  auto line_of = [](const std::string& text, const std::string& key) {
+    const auto at = text.find("\"" + key + "\"");
+    return at == std::string::npos ? std::string("(none)") : text.substr(at, text.find('\n', at) - at);
+  };
+  EXPECT_EQ(line_of(slurp(part + "/summary.json"), "simulated_time"), line_of(slurp(whole + "/summary.json"), "simulated_time"));
+  EXPECT_EQ(line_of(slurp(part + "/summary.json"), "steps"), line_of(slurp(whole + "/summary.json"), "steps"));
+  // and a resume without --end now finds it finished
+  EXPECT_EQ(sh("resume " + part + " --no-progress"), 0);
+  fs::remove_all(whole);
+  fs::remove_all(part);
+}
+
 // The Verlet scheme (time.scheme = "verlet", the speed benchmark's): the same bits with 1 and 2
 // threads, and a run stopped twice and resumed ends bit-identical to an uninterrupted one (its
 // checkpoint holds the second time level).

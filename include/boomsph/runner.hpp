@@ -19,8 +19,10 @@ struct RunOptions {
 /// 4 file error, 130/143 interrupted) and prints what went wrong to stderr.
 int run_case(const RunOptions& opt);
 
-/// Continue a stopped run from the checkpoint in dir.
-int resume_run(const std::string& dir, int threads, bool progress, long stop_after_steps = 0);
+/// Continue a stopped run from the checkpoint in dir. end > 0: continue it (stopped or finished)
+/// to that simulated time instead of its case's time.end, which run.json's overrides then record
+/// as time.end=END; exit 2 when end is not after the run's time or its boom ended the run.
+int resume_run(const std::string& dir, int threads, bool progress, long stop_after_steps = 0, double end = 0);
 
 /// The version string.
 std::string version();
