@@ -273,6 +273,7 @@ json outcome_json(const RunOutcome& r, double value) {
   j["verdict"] = r.verdict() > 0 ? "failed" : r.verdict() == 0 ? "contained" : "undecided";
   j["verdict_words"] = r.verdict_words();
   j["oil_reached_boom"] = r.contact;
+  j["tow_complete"] = r.tow_complete < 0 ? json(nullptr) : json(r.tow_complete == 1);
   j["escaped_fraction"] = std::isfinite(r.escaped_fraction) ? json(r.escaped_fraction) : json(nullptr);
   j["failure_mode"] = r.modes;
   j["wall_seconds"] = std::isfinite(r.wall_seconds) ? json(r.wall_seconds) : json(nullptr);

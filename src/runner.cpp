@@ -334,6 +334,9 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
         j["boom_draft"] = b.draft;
         j["boom_x"] = b.xc;
         j["boom_y"] = b.yc;
+        // the boom reached boom.x_end (false: time.end, a stop or a sinking boom ended the run
+        // before the whole tow, so "held" is for a shorter tow); null for a boom that is not towed
+        j["tow_complete"] = c.boom.speed != 0 ? json(boom_done(sim)) : json(nullptr);
       }
   }
   return j;
@@ -425,6 +428,13 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
   finish_run_pictures(dir, sim, st.pvd);
   fmt::print("boomsph: finished at t = {:.4g} s ({} steps, {:.0f} s)", sim.time(), sim.steps(), wall());
   if (flume) fmt::print(": {}", oil.outcome(oil.account(sim)));
+  if (flume && c.boom.enabled && c.boom.speed != 0 && !boom_done(sim) && !oil.boom_lost())
+    for (const auto& b : sim.bodies())
+      if (b.type == Body::Type::Boom)
+        fmt::print("\n  the tow is not complete: time.end = {:.4g} s came with the boom at x = {:.3g} m, before "
+                   "boom.x_end = {:.3g} m, so the verdict is for a shorter tow; continue it with: boomsph resume {} "
+                   "--end T",
+                   c.t_end, b.xc, c.boom.x_end, dir);
   fmt::print("\n  results in {} (summary.json, timeseries.csv, report.html)\n", dir);
   return 0;
 }

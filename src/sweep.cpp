@@ -175,6 +175,7 @@ RunOutcome read_run_outcome(const std::string& dir, int exit_status, double thre
     o.wall_seconds = s.value("wall_seconds", o.wall_seconds);
     if (s.contains("failure_time") && s["failure_time"].is_number()) o.failure_time = s["failure_time"].get<double>();
     o.contact = !s.contains("transient_end") || !s["transient_end"].is_null();
+    if (s.contains("tow_complete") && s["tow_complete"].is_boolean()) o.tow_complete = s["tow_complete"].get<bool>() ? 1 : 0;
     return o;
   }
   if (exit_status == 3) o.status = "unstable";
@@ -225,7 +226,8 @@ std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOut
     s += ',';
     s += csv_field(k.key);
   }
-  s += ",status,exit_status,escaped_fraction,failed,oil_reached_boom,failure_modes,failure_time,wall_seconds\n";
+  s += ",status,exit_status,escaped_fraction,failed,oil_reached_boom,failure_modes,failure_time,wall_seconds,"
+       "tow_complete\n";
   for (const auto& r : runs) {
     s += csv_field(r.name);
     for (std::size_t i = 0; i < keys.size(); ++i) {
@@ -238,9 +240,10 @@ std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOut
       modes += m;
     }
     const bool known = r.status == "finished" || (r.status == "unstable" && std::isfinite(r.escaped_fraction));
-    s += fmt::format(",{},{},{},{},{},{},{},{}\n", r.status, r.exit_status, num(r.escaped_fraction, "{:.6f}"),
+    s += fmt::format(",{},{},{},{},{},{},{},{},{}\n", r.status, r.exit_status, num(r.escaped_fraction, "{:.6f}"),
                      known ? (r.failed ? "true" : "false") : "", known ? (r.contact ? "true" : "false") : "",
-                     csv_field(modes), num(r.failure_time, "{:.4g}"), num(r.wall_seconds, "{:.1f}"));
+                     csv_field(modes), num(r.failure_time, "{:.4g}"), num(r.wall_seconds, "{:.1f}"),
+                     r.tow_complete < 0 ? "" : r.tow_complete ? "true" : "false");
   }
   return s;
 }

@@ -76,8 +76,13 @@ TEST(Sweep, FinishedRunOutcome) {
   TempDir t("sweep-out");
   put(t.path + "/r/summary.json",
       R"({"status":"finished","oil_escaped_fraction":0.12,"failed":true,"failure_mode":["drainage","entrainment"],
-          "failure_time":7.5,"wall_seconds":42.0,"transient_end":3.0})");
+          "failure_time":7.5,"wall_seconds":42.0,"transient_end":3.0,"tow_complete":false})");
   const RunOutcome o = read_run_outcome(t.path + "/r", 0, 0.05);
+  EXPECT_EQ(o.tow_complete, 0);
+  put(t.path + "/whole/summary.json", R"({"status":"finished","oil_escaped_fraction":0,"tow_complete":true})");
+  EXPECT_EQ(read_run_outcome(t.path + "/whole", 0, 0.05).tow_complete, 1);
+  put(t.path + "/old/summary.json", R"({"status":"finished","oil_escaped_fraction":0})");  // before the key
+  EXPECT_EQ(read_run_outcome(t.path + "/old", 0, 0.05).tow_complete, -1);
   EXPECT_EQ(o.status, "finished");
   EXPECT_DOUBLE_EQ(o.escaped_fraction, 0.12);
   EXPECT_TRUE(o.failed);
@@ -132,6 +137,7 @@ TEST(Sweep, CsvHasOneRowARunAndQuotes) {
   a.failed = true;
   a.modes = {"drainage", "planing"};
   a.wall_seconds = 3;
+  a.tow_complete = 0;
   RunOutcome b;
   b.name = "x_2";
   b.values = {"2", "c"};
@@ -143,9 +149,9 @@ TEST(Sweep, CsvHasOneRowARunAndQuotes) {
   std::getline(ss, l0), std::getline(ss, l1), std::getline(ss, l2);
   EXPECT_FALSE(std::getline(ss, l3));
   EXPECT_EQ(l0, "run,a.x,b.y,status,exit_status,escaped_fraction,failed,oil_reached_boom,failure_modes,failure_time,"
-                "wall_seconds");
-  EXPECT_EQ(l1, "x_1,1,\"a,b\",finished,0,0.250000,true,true,drainage;planing,,3.0");
-  EXPECT_EQ(l2, "x_2,2,c,unstable,3,,,,,,");
+                "wall_seconds,tow_complete");
+  EXPECT_EQ(l1, "x_1,1,\"a,b\",finished,0,0.250000,true,true,drainage;planing,,3.0,false");
+  EXPECT_EQ(l2, "x_2,2,c,unstable,3,,,,,,,");
 }
 
 TEST(Sweep, EnvelopePicture) {

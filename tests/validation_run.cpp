@@ -109,6 +109,32 @@ TEST(Run, ResumeToALaterEndIsBitIdentical) {
   fs::remove_all(part);
 }
 
+// A run that time.end stops before the boom reaches boom.x_end says so (summary.json's
+// tow_complete false and a line after the verdict); one whose boom reaches x_end does not.
+TEST(Run, SaysWhenTheTowIsNotComplete) {
+  const std::string cut = tmp("tow-cut"), whole = tmp("tow-whole");
+  auto run = [](const std::string& args, const std::string& log) {
+    const int rc = std::system((std::string(BOOMSPH_EXE) + " " + args + " > '" + log + "' 2>&1").c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : 255;
+  };
+  // x0 = 9 m, 0.7 m/s after a 0.5-s ramp: about 0.11 m of tow by t = 0.4 s
+  ASSERT_EQ(run("run " + src("cases/paper/fig4-light.toml") + " --out " + cut + kFlume, cut + ".log"), 0);
+  ASSERT_EQ(run("run " + src("cases/paper/fig4-light.toml") + " --out " + whole + kFlume + " --set boom.x_end=8.95",
+                whole + ".log"), 0);
+  const std::string log_cut = slurp(cut + ".log"), log_whole = slurp(whole + ".log");
+  EXPECT_NE(log_cut.find("the tow is not complete: time.end = 0.4 s came with the boom at x = "), std::string::npos)
+      << log_cut;
+  EXPECT_NE(log_cut.find("boomsph resume " + cut + " --end T"), std::string::npos) << log_cut;
+  EXPECT_EQ(log_whole.find("the tow is not complete"), std::string::npos) << log_whole;
+  EXPECT_NE(slurp(cut + "/summary.json").find("\"tow_complete\": false"), std::string::npos);
+  const std::string sw = slurp(whole + "/summary.json");
+  EXPECT_NE(sw.find("\"tow_complete\": true"), std::string::npos) << sw;
+  fs::remove_all(cut);
+  fs::remove_all(whole);
+  fs::remove(cut + ".log");
+  fs::remove(whole + ".log");
+}
+
 // The Verlet scheme (time.scheme = "verlet", the speed benchmark's): the same bits with 1 and 2
 // threads, and a run stopped twice and resumed ends bit-identical to an uninterrupted one (its
 // checkpoint holds the second time level).

@@ -92,6 +92,9 @@ TEST(Sweep, GridTableEnvelopeKeepAndResume) {
     const auto s = nlohmann::json::parse(sj);
     EXPECT_EQ(t[i].at("failed"), s["failed"].get<bool>() ? "true" : "false");
     EXPECT_NEAR(ef, s["oil_escaped_fraction"].get<double>(), 1e-6);
+    // time.end = 2 s stops every run about 2 m into its 7-m tow
+    EXPECT_EQ(t[i].at("tow_complete"), "false");
+    EXPECT_EQ(s["tow_complete"], false);
   }
   // the fast short-skirted boom loses oil over the float, the slow one keeps it (at skirt 10°)
   EXPECT_EQ(t[3].at("failed"), "true");

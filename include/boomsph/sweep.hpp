@@ -42,6 +42,9 @@ struct RunOutcome {
   /// The oil reached the boom (summary.json's transient_end is set); a run where it never did
   /// says nothing about containment.
   bool contact = true;
+  /// summary.json's tow_complete: 1 the boom reached boom.x_end, 0 the run ended before (a
+  /// "contained" verdict is then for a shorter tow), -1 unknown (no summary, or no towed boom)
+  int tow_complete = -1;
   /// For bisection: +1 failed, 0 contained, -1 undecided (unstable without escape, the oil never
   /// reached the boom, or no result)
   int verdict() const;
