@@ -29,13 +29,14 @@ namespace {
 // The exit status of a run that ended without summary (an unstable run), with its settings.
 const char* kExitFile = "exit_status.json";
 
-int spawn(const std::vector<std::string>& args, const std::string& log) {
+// `append`: a resumed run adds to the log of its earlier part instead of replacing it.
+int spawn(const std::vector<std::string>& args, const std::string& log, bool append) {
   std::fflush(stdout);
   std::fflush(stderr);
   const pid_t pid = ::fork();
   if (pid < 0) return -1;
   if (pid == 0) {
-    FILE* f = std::freopen(log.c_str(), "w", stderr);
+    FILE* f = std::freopen(log.c_str(), append ? "a" : "w", stderr);
     (void)f;
     if (!std::freopen("/dev/null", "w", stdout)) _exit(127);
     std::vector<char*> argv;
@@ -131,7 +132,7 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
     fs::create_directories(job.dir);
     fs::remove(job.dir + "/" + kExitFile);
     const std::string log = job.log.empty() ? job.dir + ".log" : job.log;
-    const int pid = spawn(args, log);
+    const int pid = spawn(args, log, st == JobState::Stopped);
     if (pid < 0) {
       fmt::print(stderr, "boomsph: cannot start a process for {}\n", job.name);
       hooks.done(i, 127);

@@ -70,10 +70,15 @@ TEST(Sweep, GridTableEnvelopeKeepAndResume) {
                         "/runs/boom.speed_1.5__boom.skirt_angle_0 --no-progress --stop-after-steps 40";
   for (const auto& s : kTinySets) stopped += " --set " + s;
   stopped += " --set boom.speed=1.5 --set boom.skirt_angle=0";
-  ASSERT_EQ(sh(stopped, log), 143);
+  // its standard error where the sweep keeps a run's: the resumed part adds to it
+  const std::string run_log = d + "/runs/boom.speed_1.5__boom.skirt_angle_0.log";
+  fs::create_directories(d + "/runs");
+  ASSERT_EQ(sh(stopped, run_log), 143);
+  ASSERT_EQ(count(slurp(run_log), "stopped by signal 15"), 1) << slurp(run_log);
   const std::string sweep = std::string(BOOMSPH_EXE) + " --threads 1 sweep " + kCase +
                             " --vary boom.speed=1.0,1.5 --vary boom.skirt_angle=0:10:10 --jobs 2 --out " + d + kTiny;
   ASSERT_EQ(sh(sweep, log), 0) << slurp(log);
+  EXPECT_EQ(count(slurp(run_log), "stopped by signal 15"), 1) << "the resumed run replaced its log: " << slurp(run_log);
   const std::string out1 = slurp(log);
   EXPECT_EQ(count(out1, "boom.speed_1.5__boom.skirt_angle_0: resuming from its checkpoint"), 1) << out1;
   const Table t = read_table(d + "/sweep.csv");
