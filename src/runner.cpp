@@ -428,13 +428,18 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
   finish_run_pictures(dir, sim, st.pvd);
   fmt::print("boomsph: finished at t = {:.4g} s ({} steps, {:.0f} s)", sim.time(), sim.steps(), wall());
   if (flume) fmt::print(": {}", oil.outcome(oil.account(sim)));
-  if (flume && c.boom.enabled && c.boom.speed != 0 && !boom_done(sim) && !oil.boom_lost())
+  if (flume && c.boom.enabled && c.boom.speed != 0 && !boom_done(sim) && !oil.boom_lost()) {
+    const bool by_end = sim.time() >= c.t_end - eps;  // else time.max_steps stopped it
     for (const auto& b : sim.bodies())
       if (b.type == Body::Type::Boom)
-        fmt::print("\n  the tow is not complete: time.end = {:.4g} s came with the boom at x = {:.3g} m, before "
-                   "boom.x_end = {:.3g} m, so the verdict is for a shorter tow; continue it with: boomsph resume {} "
-                   "--end T",
-                   c.t_end, b.xc, c.boom.x_end, dir);
+        fmt::print("\n  the tow is not complete: {} with the boom at x = {:.3g} m, before boom.x_end = {:.3g} m, so "
+                   "the verdict is for a shorter tow; {}",
+                   by_end ? fmt::format("time.end = {:.4g} s came", c.t_end)
+                          : fmt::format("time.max_steps = {} ended the run at t = {:.4g} s", c.max_steps, sim.time()),
+                   b.xc, c.boom.x_end,
+                   by_end ? fmt::format("continue it with: boomsph resume {} --end T", dir)
+                          : std::string("raise time.max_steps"));
+  }
   fmt::print("\n  results in {} (summary.json, timeseries.csv, report.html)\n", dir);
   return 0;
 }
