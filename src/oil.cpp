@@ -38,13 +38,11 @@ OilTracker::OilTracker(const Simulation& sim) {
   }
 }
 
-namespace {
 const Body* boom_of(const Simulation& sim) {
   for (const auto& b : sim.bodies())
     if (b.type == Body::Type::Boom) return &b;
   return nullptr;
 }
-}  // namespace
 
 void OilTracker::update(const Simulation& sim) {
   if (!active_) return;

@@ -258,9 +258,7 @@ std::string csv_row(const Simulation& sim, const OilTracker& oil) {
   row += fmt::format(",{},{},{},{}", sim.steps(), fmtnum(sim.dt()), fmtnum(ke), nf);
   if (oil.active()) {
     const OilAccount a = oil.account(sim);
-    const Body* b = nullptr;
-    for (const auto& bb : sim.bodies())
-      if (bb.type == Body::Type::Boom) b = &bb;
+    const Body* b = boom_of(sim);
     row += fmt::format(",{},{},{},{},{},{}", fmtnum(a.released), fmtnum(a.not_released), fmtnum(a.contained),
                        fmtnum(a.escaped), fmtnum(a.escaped_fraction), fmtnum(a.mass_error));
     row += fmt::format(",{},{},{},{},{}", fmtnum(b->xc), fmtnum(b->yc), fmtnum(b->vy), fmtnum(b->fx), fmtnum(b->fy));
@@ -275,14 +273,10 @@ void write_csv(const std::string& dir, const Case& c, bool flume, const std::vec
 }
 
 bool boom_done(const Simulation& sim) {
-  if (!sim.config().boom.enabled) return false;
-  for (const auto& b : sim.bodies())
-    if (b.type == Body::Type::Boom) {
-      const double s = sim.config().boom.speed;
-      if (s > 0 && b.xc <= sim.config().boom.x_end) return true;
-      if (s < 0 && b.xc >= sim.config().boom.x_end) return true;
-    }
-  return false;
+  const Body* b = sim.config().boom.enabled ? boom_of(sim) : nullptr;
+  if (!b) return false;
+  const double s = sim.config().boom.speed;
+  return (s > 0 && b->xc <= sim.config().boom.x_end) || (s < 0 && b->xc >= sim.config().boom.x_end);
 }
 
 json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& st, double wall, int threads,
@@ -328,16 +322,15 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
     for (int k = 0; k < kFailureModes; ++k)
       mv[failure_mode_name(static_cast<FailureMode>(k))] = oil.mode_volume()[static_cast<std::size_t>(k)];
     j["escaped_volume_by_mode"] = mv;
-    for (const auto& b : sim.bodies())
-      if (b.type == Body::Type::Boom) {
-        j["boom_mass"] = b.mass;
-        j["boom_draft"] = b.draft;
-        j["boom_x"] = b.xc;
-        j["boom_y"] = b.yc;
-        // the boom reached boom.x_end (false: time.end, a stop or a sinking boom ended the run
-        // before the whole tow, so "held" is for a shorter tow); null for a boom that is not towed
-        j["tow_complete"] = c.boom.speed != 0 ? json(boom_done(sim)) : json(nullptr);
-      }
+    if (const Body* b = boom_of(sim)) {
+      j["boom_mass"] = b->mass;
+      j["boom_draft"] = b->draft;
+      j["boom_x"] = b->xc;
+      j["boom_y"] = b->yc;
+      // the boom reached boom.x_end (false: time.end, a stop or a sinking boom ended the run
+      // before the whole tow, so "held" is for a shorter tow); null for a boom that is not towed
+      j["tow_complete"] = c.boom.speed != 0 ? json(boom_done(sim)) : json(nullptr);
+    }
   }
   return j;
 }
@@ -430,15 +423,14 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
   if (flume) fmt::print(": {}", oil.outcome(oil.account(sim)));
   if (flume && c.boom.enabled && c.boom.speed != 0 && !boom_done(sim) && !oil.boom_lost()) {
     const bool by_end = sim.time() >= c.t_end - eps;  // else time.max_steps stopped it
-    for (const auto& b : sim.bodies())
-      if (b.type == Body::Type::Boom)
-        fmt::print("\n  the tow is not complete: {} with the boom at x = {:.3g} m, before boom.x_end = {:.3g} m, so "
-                   "the verdict is for a shorter tow; {}",
-                   by_end ? fmt::format("time.end = {:.4g} s came", c.t_end)
-                          : fmt::format("time.max_steps = {} ended the run at t = {:.4g} s", c.max_steps, sim.time()),
-                   b.xc, c.boom.x_end,
-                   by_end ? fmt::format("continue it with: boomsph resume {} --end T", dir)
-                          : std::string("raise time.max_steps"));
+    if (const Body* b = boom_of(sim))
+      fmt::print("\n  the tow is not complete: {} with the boom at x = {:.3g} m, before boom.x_end = {:.3g} m, so "
+                 "the verdict is for a shorter tow; {}",
+                 by_end ? fmt::format("time.end = {:.4g} s came", c.t_end)
+                        : fmt::format("time.max_steps = {} ended the run at t = {:.4g} s", c.max_steps, sim.time()),
+                 b->xc, c.boom.x_end,
+                 by_end ? fmt::format("continue it with: boomsph resume {} --end T", dir)
+                        : std::string("raise time.max_steps"));
   }
   fmt::print("\n  results in {} (summary.json, timeseries.csv, report.html)\n", dir);
   return 0;

@@ -10,6 +10,9 @@
 
 namespace boomsph {
 
+/// The towed boom's body (a case has at most one), or nullptr when the case has none.
+const Body* boom_of(const Simulation& sim);
+
 enum class FailureMode { Entrainment = 0, Drainage, CriticalAccumulation, SplashOver, Planing };
 constexpr int kFailureModes = 5;
 const char* failure_mode_name(FailureMode m);
