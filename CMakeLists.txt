@@ -31,19 +31,35 @@ if(BOOMSPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-file(GLOB BOOMSPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-add_library(boomsph_lib STATIC ${BOOMSPH_SOURCES})
-target_include_directories(boomsph_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_compile_options(boomsph_lib PRIVATE ${BOOMSPH_WARN})
-target_compile_definitions(boomsph_lib PUBLIC BOOMSPH_VERSION="${PROJECT_VERSION}"
-  BOOMSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(boomsph_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json
-  PkgConfig::TOMLPP PkgConfig::CAIRO)
+# The layers, each a library (docs/architecture.md): core (the SPH solver; OpenMP and nothing
+# else), flume (walls, flap, boom, inlet, absorber, oil accounting), io (case files, snapshots,
+# checkpoints), post (pictures, reports, sweeps), and the command in app/. Headers sit beside
+# their sources and are included as "layer/name.hpp".
+function(boomsph_layer name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(boomsph_${name} STATIC ${srcs})
+  target_include_directories(boomsph_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+  target_compile_options(boomsph_${name} PRIVATE ${BOOMSPH_WARN})
+endfunction()
+
+boomsph_layer(core)
+target_link_libraries(boomsph_core PUBLIC OpenMP::OpenMP_CXX)
+
+boomsph_layer(flume)
+target_link_libraries(boomsph_flume PUBLIC boomsph_core PRIVATE fmt::fmt)
+
+boomsph_layer(io)
+target_link_libraries(boomsph_io PUBLIC boomsph_flume fmt::fmt nlohmann_json::nlohmann_json PRIVATE PkgConfig::TOMLPP)
+
+boomsph_layer(post)
+target_link_libraries(boomsph_post PUBLIC boomsph_io fmt::fmt nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+target_compile_definitions(boomsph_post PRIVATE BOOMSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 file(GLOB BOOMSPH_APP CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
 add_executable(boomsph ${BOOMSPH_APP})
 target_compile_options(boomsph PRIVATE ${BOOMSPH_WARN})
-target_link_libraries(boomsph PRIVATE boomsph_lib CLI11::CLI11)
+target_compile_definitions(boomsph PRIVATE BOOMSPH_VERSION="${PROJECT_VERSION}" BOOMSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(boomsph PRIVATE boomsph_post CLI11::CLI11)
 
 # MPI (optional): `mpirun -np K boomsph sweep ...` shares a sweep's runs among the ranks.
 option(BOOMSPH_MPI "Build MPI support for sweeps when MPI is found" ON)
@@ -62,13 +78,21 @@ endif()
 
 enable_testing()
 find_package(GTest REQUIRED)
+# The core's own tests link the core alone: it builds and is tested without any I/O library.
+file(GLOB BOOMSPH_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/core/test_*.cpp)
+add_executable(boomsph_core_tests ${BOOMSPH_CORE_TESTS})
+target_compile_options(boomsph_core_tests PRIVATE ${BOOMSPH_WARN})
+target_link_libraries(boomsph_core_tests PRIVATE boomsph_core GTest::gtest GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(boomsph_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
 file(GLOB BOOMSPH_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
 add_executable(boomsph_tests ${BOOMSPH_TESTS})
 target_compile_options(boomsph_tests PRIVATE ${BOOMSPH_WARN})
-target_link_libraries(boomsph_tests PRIVATE boomsph_lib GTest::gtest GTest::gtest_main)
-target_compile_definitions(boomsph_tests PRIVATE BOOMSPH_EXE="$<TARGET_FILE:boomsph>")
+target_link_libraries(boomsph_tests PRIVATE boomsph_post GTest::gtest GTest::gtest_main)
+target_compile_definitions(boomsph_tests PRIVATE BOOMSPH_EXE="$<TARGET_FILE:boomsph>"
+  BOOMSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(boomsph_tests boomsph)
-include(GoogleTest)
 gtest_discover_tests(boomsph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # Validation against theory and experiment: whole runs of cases/validation at CI resolution.
@@ -78,9 +102,9 @@ file(GLOB BOOMSPH_VALIDATION CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/validat
 if(BOOMSPH_VALIDATION AND NOT BOOMSPH_SANITIZE)
   add_executable(boomsph_validation ${BOOMSPH_VALIDATION})
   target_compile_options(boomsph_validation PRIVATE ${BOOMSPH_WARN})
-  target_link_libraries(boomsph_validation PRIVATE boomsph_lib GTest::gtest GTest::gtest_main)
+  target_link_libraries(boomsph_validation PRIVATE boomsph_post GTest::gtest GTest::gtest_main)
   target_compile_definitions(boomsph_validation PRIVATE BOOMSPH_EXE="$<TARGET_FILE:boomsph>"
-    BOOMSPH_HAVE_MPI=${BOOMSPH_HAVE_MPI})
+    BOOMSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BOOMSPH_HAVE_MPI=${BOOMSPH_HAVE_MPI})
   add_dependencies(boomsph_validation boomsph)
   gtest_discover_tests(boomsph_validation DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS slow)
 endif()
@@ -92,7 +116,8 @@ if(BOOMSPH_BENCH AND NOT BOOMSPH_SANITIZE)
     if(BOOMSPH_BENCHES)
       add_executable(boomsph_bench ${BOOMSPH_BENCHES})
       target_compile_options(boomsph_bench PRIVATE ${BOOMSPH_WARN})
-      target_link_libraries(boomsph_bench PRIVATE boomsph_lib benchmark::benchmark benchmark::benchmark_main)
+      target_link_libraries(boomsph_bench PRIVATE boomsph_io benchmark::benchmark benchmark::benchmark_main)
+      target_compile_definitions(boomsph_bench PRIVATE BOOMSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     endif()
   endif()
 endif()

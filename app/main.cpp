@@ -9,13 +9,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "boomsph/case.hpp"
-#include "boomsph/error.hpp"
-#include "boomsph/output.hpp"
-#include "boomsph/probe.hpp"
-#include "boomsph/runner.hpp"
-#include "boomsph/simulation.hpp"
-#include "boomsph/tools.hpp"
+#include "io/case_file.hpp"
+#include "core/errors.hpp"
+#include "io/exit_status.hpp"
+#include "io/json_file.hpp"
+#include "io/output.hpp"
+#include "io/probe.hpp"
+#include "run.hpp"
+#include "flume/simulation.hpp"
+#include "tools.hpp"
 
 namespace fs = std::filesystem;
 using namespace boomsph;
@@ -23,7 +25,7 @@ using namespace boomsph;
 namespace {
 
 int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
-  try {
+  return guarded([&] {
     const Case c = load_case(path, sets);
     Simulation sim(c);
     std::size_t walls = 0, bodies = 0;
@@ -33,16 +35,7 @@ int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
                path, c.name, c.dx, c.h(), kernel_name(c.kernel), sim.particles().size(), sim.fluid_count(), walls,
                bodies, sim.sound_speed(), c.t_end);
     return 0;
-  } catch (const CaseError& e) {
-    fmt::print(stderr, "boomsph: error: {}\n", e.what());
-    return 2;
-  } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "boomsph: out of memory; raise resolution.dx\n");
-    return 4;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "boomsph: internal error: {}\n", e.what());
-    return 5;
-  }
+  });
 }
 
 std::vector<std::pair<double, double>> parse_points(const std::string& s) {
@@ -70,6 +63,7 @@ std::vector<std::pair<double, double>> parse_points(const std::string& s) {
 }
 
 int cmd_measure(const std::string& dir, const std::string& points, const std::string& fields, const std::string& out) {
+  return guarded([&]() -> int {
   try {
     const auto pts = parse_points(points);
     std::vector<std::string> names;
@@ -88,10 +82,8 @@ int cmd_measure(const std::string& dir, const std::string& points, const std::st
     // the smoothing length and kernel of the run
     std::vector<std::string> sets;
     {
-      std::ifstream rj(dir + "/run.json");
-      std::string all((std::istreambuf_iterator<char>(rj)), std::istreambuf_iterator<char>());
-      auto j = nlohmann::json::parse(all, nullptr, false);
-      if (!j.is_discarded()) sets = j.value("overrides", std::vector<std::string>{});
+      if (const auto j = read_json_file(dir + "/run.json"); j && j->is_object())
+        sets = j->value("overrides", std::vector<std::string>{});
     }
     const Case c = load_case(dir + "/case.toml", sets);
     const Kernel K(c.kernel, c.h());
@@ -131,16 +123,11 @@ int cmd_measure(const std::string& dir, const std::string& points, const std::st
     if (out.empty() || out == "-") fmt::print("{}", csv);
     else write_file_atomic(out, csv);
     return 0;
-  } catch (const CaseError& e) {
-    fmt::print(stderr, "boomsph: error: {}\n", e.what());
-    return 2;
-  } catch (const IoError& e) {
-    fmt::print(stderr, "boomsph: file error: {}\n", e.what());
-    return 4;
   } catch (const std::out_of_range&) {
     fmt::print(stderr, "boomsph: file error: {}: a snapshot lacks a field (kind, mass, rho, p, vel)\n", dir);
     return 4;
   }
+  });
 }
 
 }  // namespace

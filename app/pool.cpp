@@ -17,7 +17,10 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "boomsph/output.hpp"
+#include "io/exit_status.hpp"
+#include "io/json_file.hpp"
+#include "io/output.hpp"
+#include "post/process.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -27,36 +30,13 @@ namespace boomsph {
 namespace {
 
 // The exit status of a run that ended without summary (an unstable run), with its settings.
-const char* kExitFile = "exit_status.json";
-
-// `append`: a resumed run adds to the log of its earlier part instead of replacing it.
-int spawn(const std::vector<std::string>& args, const std::string& log, bool append) {
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    FILE* f = std::freopen(log.c_str(), append ? "a" : "w", stderr);
-    (void)f;
-    if (!std::freopen("/dev/null", "w", stdout)) _exit(127);
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
+const char* kExitRecord = "exit_status.json";
 
 bool read_json(const std::string& path, json& j) {
-  std::ifstream in(path);
-  if (!in) return false;
-  try {
-    in >> j;
-    return true;
-  } catch (const json::exception&) {
-    return false;
-  }
+  auto r = read_json_file(path);
+  if (!r) return false;
+  j = std::move(*r);
+  return true;
 }
 
 bool same_settings(const PoolJob& job) {
@@ -84,7 +64,7 @@ std::string self_exe() {
 JobState job_state(const PoolJob& job, bool force) {
   if (force || !same_settings(job)) return JobState::Fresh;
   json s, e;
-  if (read_json(job.dir + "/" + kExitFile, e) && e.value("exit_status", 0) == 3 &&
+  if (read_json(job.dir + "/" + kExitRecord, e) && e.value("exit_status", 0) == kExitUnstable &&
       e.value("overrides", std::vector<std::string>{}) == job.sets)
     return JobState::Unstable;
   if (read_json(job.dir + "/summary.json", s) && s.value("status", "") == "finished") return JobState::Finished;
@@ -92,7 +72,7 @@ JobState job_state(const PoolJob& job, bool force) {
   return JobState::Fresh;
 }
 
-int kept_exit_status(JobState s) { return s == JobState::Unstable ? 3 : 0; }
+int kept_exit_status(JobState s) { return s == JobState::Unstable ? kExitUnstable : kExitOk; }
 
 int threads_per_job(int jobs, int ranks_here) {
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -130,9 +110,9 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
       for (const auto& s : job.sets) args.insert(args.end(), {"--set", s});
     }
     fs::create_directories(job.dir);
-    fs::remove(job.dir + "/" + kExitFile);
+    fs::remove(job.dir + "/" + kExitRecord);
     const std::string log = job.log.empty() ? job.dir + ".log" : job.log;
-    const int pid = spawn(args, log, st == JobState::Stopped);
+    const int pid = spawn_logged(args, log, st == JobState::Stopped);
     if (pid < 0) {
       fmt::print(stderr, "boomsph: cannot start a process for {}\n", job.name);
       hooks.done(i, 127);
@@ -149,12 +129,12 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[pid]).count();
     started.erase(pid);
     const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    if (rc == 3)  // no summary.json: the exit status and the time it took are kept here
-      write_file_atomic(jobs[i].dir + "/" + kExitFile,
+    if (rc == kExitUnstable)  // no summary.json: the exit status and the time it took are kept here
+      write_file_atomic(jobs[i].dir + "/" + kExitRecord,
                         json{{"exit_status", rc}, {"overrides", jobs[i].sets}, {"wall_seconds", wall}}.dump(2) + "\n");
     const std::string how = rc == 0                ? std::string("finished")
-                            : rc == 3              ? std::string("went unstable (exit 3)")
-                            : rc == 130 || rc == 143 ? fmt::format("stopped (exit {}; it resumes from its checkpoint)", rc)
+                            : rc == kExitUnstable  ? std::string("went unstable (exit 3)")
+                            : rc == kExitSigint || rc == kExitSigterm ? fmt::format("stopped (exit {}; it resumes from its checkpoint)", rc)
                                                    : fmt::format("failed (exit {}; see {})", rc, jobs[i].log.empty() ? jobs[i].dir + ".log" : jobs[i].log);
     fmt::print("  {}{} {}\n", hooks.tag, jobs[i].name, how);
     hooks.done(i, rc);

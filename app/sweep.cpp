@@ -13,11 +13,11 @@
 #include <set>
 #include <thread>
 
-#include "boomsph/case.hpp"
-#include "boomsph/error.hpp"
-#include "boomsph/output.hpp"
-#include "boomsph/sweep.hpp"
-#include "boomsph/tools.hpp"
+#include "io/case_file.hpp"
+#include "core/errors.hpp"
+#include "io/output.hpp"
+#include "post/sweep.hpp"
+#include "tools.hpp"
 #include "pool.hpp"
 
 #ifdef BOOMSPH_MPI

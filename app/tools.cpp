@@ -1,5 +1,5 @@
 // `boomsph paper` and `boomsph bench`.
-#include "boomsph/tools.hpp"
+#include "tools.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -15,13 +15,14 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "boomsph/case.hpp"
-#include "boomsph/error.hpp"
-#include "boomsph/output.hpp"
-#include "boomsph/report.hpp"
-#include "boomsph/runner.hpp"
-#include "boomsph/simulation.hpp"
-#include "boomsph/sweep.hpp"
+#include "io/case_file.hpp"
+#include "core/errors.hpp"
+#include "io/output.hpp"
+#include "post/paper.hpp"
+#include "post/report.hpp"
+#include "run.hpp"
+#include "flume/simulation.hpp"
+#include "post/sweep.hpp"
 #include "pool.hpp"
 
 namespace fs = std::filesystem;
@@ -30,34 +31,6 @@ using json = nlohmann::json;
 namespace boomsph {
 
 namespace {
-
-struct PaperRun {
-  const char* name;
-  const char* figure;
-  const char* side;
-  const char* caption;
-  bool paper_failed;
-  const char* paper_outcome;
-  std::vector<std::string> paper_modes;
-};
-
-const std::vector<PaperRun>& paper_runs() {
-  static const std::vector<PaperRun> runs = {
-      {"fig4-light", "4", "left", "light oil, skirt 10°, 0.7 m/s, no waves", false,
-       "a little oil escapes at first, then the slick is contained", {}},
-      {"fig4-heavy", "4", "right", "heavy oil, skirt 10°, 0.7 m/s, no waves", true,
-       "fails repeatedly under the skirt (entrainment + drainage)", {"entrainment", "drainage"}},
-      {"fig5-u03", "5", "left", "heavy oil, skirt 0°, 0.3 m/s, no waves", false, "contained", {}},
-      {"fig5-u07", "5", "right", "heavy oil, skirt 0°, 0.7 m/s, no waves", true,
-       "fails (drainage + critical accumulation)", {"drainage", "critical_accumulation"}},
-      {"fig6-minus30", "6", "left", "light oil, skirt −30°, 0.7 m/s, no waves", false, "contained", {}},
-      {"fig6-plus30", "6", "right", "light oil, skirt +30°, 0.7 m/s, no waves", true, "fails (planing)", {"planing"}},
-      {"fig7-calm", "7", "left", "heavy oil, skirt 0°, 0.5 m/s, no waves", false, "contained", {}},
-      {"fig7-waves", "7", "right", "heavy oil, skirt 0°, 0.5 m/s, waves θ = 6° sin(πt)", true,
-       "fails periodically (splash-over and under-skirt loss)", {"splash_over", "drainage"}},
-  };
-  return runs;
-}
 
 int cmd_paper(const std::string& out, const std::string& cases_dir, const std::vector<std::string>& sets, int jobs,
               const std::vector<std::string>& only, bool force, int threads_opt) {
@@ -119,6 +92,7 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
     info.side = r->side;
     info.caption = r->caption;
     info.paper_outcome = r->paper_outcome;
+    info.paper_failed = r->paper_failed;
     info.run_dir = r->name;
     // the same reading of a run folder as sweep and critical: a run stopped by a signal (its summary
     // says "interrupted") has no result, and a finished one in which the oil never reached the

@@ -5,8 +5,9 @@
 
 #include <string>
 
-#include "boomsph/case.hpp"
-#include "boomsph/simulation.hpp"
+#include "io/case_file.hpp"
+#include "core/passes.hpp"
+#include "flume/simulation.hpp"
 
 namespace {
 boomsph::Simulation make(double dx, const std::string& scheme = "verlet") {
@@ -31,26 +32,26 @@ void BM_StepPositionVerlet(benchmark::State& st) {
 void BM_NeighbourSearch(benchmark::State& st) {
   auto sim = make(dx_for(st.range(0)));
   sim.step();
-  for (auto _ : st) sim.neighbour_search();
+  for (auto _ : st) boomsph::neighbour_search(sim.system());
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(sim.particles().size()));
 }
 void BM_DensityPass(benchmark::State& st) {
   auto sim = make(dx_for(st.range(0)));
   sim.step();
-  for (auto _ : st) sim.density_rates();
+  for (auto _ : st) boomsph::density_rates(sim.system());
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(sim.particles().size()));
 }
 void BM_ForcePass(benchmark::State& st) {
   auto sim = make(dx_for(st.range(0)));
   sim.step();
-  for (auto _ : st) sim.compute_rates();
+  for (auto _ : st) boomsph::compute_rates(sim.system());
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(sim.particles().size()));
 }
 // the Verlet scheme's single pass (continuity and momentum together)
 void BM_FusedPass(benchmark::State& st) {
   auto sim = make(dx_for(st.range(0)));
   sim.step();
-  for (auto _ : st) sim.fused_rates();
+  for (auto _ : st) boomsph::fused_rates(sim.system());
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(sim.particles().size()));
 }
 }  // namespace

@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <string>
 
-#include "boomsph/case.hpp"
-#include "boomsph/error.hpp"
-#include "boomsph/simulation.hpp"
+#include "io/case_file.hpp"
+#include "core/errors.hpp"
+#include "flume/simulation.hpp"
 
 namespace {
 

@@ -18,15 +18,16 @@ out=build/fuzz-libfuzzer
 mkdir -p "$out/obj" "$out/corpus" "$out/artifacts"
 
 # shellcheck disable=SC2207
-pkg=($(pkg-config --cflags tomlplusplus cairo))
-flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fopenmp -Iinclude "${pkg[@]}"
+pkg=($(pkg-config --cflags tomlplusplus))
+flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fopenmp -Isrc "${pkg[@]}"
        -DBOOMSPH_VERSION="\"fuzz\"" -DBOOMSPH_SOURCE_DIR="\"$PWD\""
        -fsanitize=address,undefined -fno-sanitize-recover=all)
-libs=(-ltomlplusplus -lfmt -lcairo)
+libs=(-ltomlplusplus -lfmt)
 
-# Objects of the library (everything in src/), instrumented for coverage but without libFuzzer's
-# main; rebuilt when the source or any header is newer than the object, or the flags changed.
-newest_header=$(ls -t include/boomsph/*.hpp | head -n 1)
+# Objects of the layers the loader and the set-up need (src/core, src/flume, src/io), instrumented
+# for coverage but without libFuzzer's main; rebuilt when the source or any header is newer than
+# the object, or the flags changed.
+newest_header=$(ls -t src/core/*.hpp src/flume/*.hpp src/io/*.hpp | head -n 1)
 stamp="$out/obj/flags"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$CXX ${flags[*]}" ]; then
   rm -f "$out"/obj/*.o
@@ -34,8 +35,8 @@ if [ "$(cat "$stamp" 2>/dev/null)" != "$CXX ${flags[*]}" ]; then
 fi
 objs=()
 todo=()
-for src in src/*.cpp; do
-  obj="$out/obj/$(basename "${src%.cpp}").o"
+for src in src/core/*.cpp src/flume/*.cpp src/io/*.cpp; do
+  obj="$out/obj/$(basename "$(dirname "$src")")_$(basename "${src%.cpp}").o"
   objs+=("$obj")
   if [ ! -f "$obj" ] || [ "$src" -nt "$obj" ] || [ "$newest_header" -nt "$obj" ]; then
     todo+=("$src")
@@ -45,7 +46,7 @@ if [ ${#todo[@]} -gt 0 ]; then
   echo "fuzz.sh: compiling ${#todo[@]} file(s) with $CXX"
   export CXX out
   printf '%s\n' "${todo[@]}" | xargs -P 2 -I{} sh -c \
-    'exec "$CXX" "$@" -fsanitize=fuzzer-no-link -c {} -o "$out/obj/$(basename {} .cpp).o"' sh "${flags[@]}"
+    'exec "$CXX" "$@" -fsanitize=fuzzer-no-link -c {} -o "$out/obj/$(basename "$(dirname {})")_$(basename {} .cpp).o"' sh "${flags[@]}"
 fi
 "$CXX" "${flags[@]}" -fsanitize=fuzzer fuzz/fuzz_case.cpp "${objs[@]}" "${libs[@]}" -o "$out/fuzz_case"
 

@@ -1,4 +1,4 @@
-// Bad input (issue "A run that survives faults and bad input", part 3): every malformed case in
+// Bad input (docs/errors.md): every malformed case in
 // tests/bad_cases/ must make `boomsph check FILE` and `boomsph run FILE --out DIR` exit with
 // status 2 in under a second, with a message on stderr that names the file and a line ("file:N")
 // or the offending key, and `run` must leave DIR uncreated or empty. Never a crash or a hang.
@@ -55,8 +55,10 @@ const std::map<std::string, std::string> kExpected = {
     {"fluid_outside_domain", "domain.max"},
     {"fluid_smaller_than_dx", "resolution.dx"},
     {"flume_wall_below_depth", "flume.wall_height"},
-    {"flume_without_water", "water"},
+    {"flume_without_carrier", "carrier"},
     {"gauge_bad_type", "gauges[0].type"},
+    {"phase_two_carriers", "phases[1].role"},
+    {"phase_bad_role", "phases[0].role"},
     {"gauge_duplicate_name", "gauges[1].name"},
     {"gauge_far_away", "gauges[0].point"},
     {"gauge_name_with_comma", "gauges[0].name"},

@@ -1,12 +1,12 @@
 // The boom meets the oil (and the forgiven transient starts) when an oil particle first comes
 // within failure.contact_distance in front of the float's face, or once the face has passed
-// where the oil was put (docs/paper.md, "When the boom meets the slick").
+// where the oil was put (docs/model.md §4.2).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "boomsph/case.hpp"
-#include "boomsph/oil.hpp"
-#include "boomsph/simulation.hpp"
+#include "io/case_file.hpp"
+#include "flume/oil.hpp"
+#include "flume/simulation.hpp"
 
 using namespace boomsph;
 

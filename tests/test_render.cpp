@@ -15,9 +15,9 @@
 #include <set>
 #include <sstream>
 
-#include "boomsph/error.hpp"
-#include "boomsph/output.hpp"
-#include "boomsph/render.hpp"
+#include "core/errors.hpp"
+#include "io/output.hpp"
+#include "post/render.hpp"
 
 #include "test_util.hpp"
 

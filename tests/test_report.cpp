@@ -9,12 +9,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "boomsph/case.hpp"
-#include "boomsph/error.hpp"
-#include "boomsph/output.hpp"
-#include "boomsph/render.hpp"
-#include "boomsph/report.hpp"
-#include "boomsph/simulation.hpp"
+#include "io/case_file.hpp"
+#include "core/errors.hpp"
+#include "io/output.hpp"
+#include "post/render.hpp"
+#include "post/report.hpp"
+#include "flume/simulation.hpp"
 
 #include "test_util.hpp"
 
@@ -193,20 +193,21 @@ std::vector<std::string> console_lines(const std::string& log) {
 std::vector<PaperRunInfo> paper_runs(const std::string& dir) {
   struct R {
     const char *name, *fig, *side, *paper;
-    bool failed;
+    bool paper_failed, failed;
   };
-  const R rs[] = {{"fig4-light", "4", "left", "a little oil escapes at first, then the slick is contained", false},
-                  {"fig4-heavy", "4", "right", "fails repeatedly under the skirt (entrainment + drainage)", true},
-                  {"fig5-u03", "5", "left", "contained", false},
-                  {"fig5-u07", "5", "right", "fails (drainage + critical accumulation)", true},
-                  {"fig6-minus30", "6", "left", "contained", false},
-                  {"fig6-plus30", "6", "right", "fails (planing)", false},
-                  {"fig7-calm", "Figure 7", "left", "contained", false},
-                  {"fig7-waves", "7", "right", "fails periodically (splash-over and under-skirt loss)", true}};
+  const R rs[] = {{"fig4-light", "4", "left", "a little oil escapes at first, then the slick is contained", false, false},
+                  {"fig4-heavy", "4", "right", "fails repeatedly under the skirt (entrainment + drainage)", true, true},
+                  {"fig5-u03", "5", "left", "contained", false, false},
+                  {"fig5-u07", "5", "right", "fails (drainage + critical accumulation)", true, true},
+                  {"fig6-minus30", "6", "left", "contained", false, false},
+                  {"fig6-plus30", "6", "right", "fails (planing)", true, false},
+                  {"fig7-calm", "Figure 7", "left", "contained", false, false},
+                  {"fig7-waves", "7", "right", "fails periodically (splash-over and under-skirt loss)", true, true}};
   std::vector<PaperRunInfo> v;
   for (const auto& r : rs) {
     PaperRunInfo p;
     p.name = r.name, p.figure = r.fig, p.side = r.side, p.paper_outcome = r.paper;
+    p.paper_failed = r.paper_failed;
     p.caption = std::string("caption of ") + r.name;
     p.failed = r.failed;
     p.escaped_fraction = r.failed ? 0.12 : 0.01;

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "boomsph/case.hpp"
-#include "boomsph/error.hpp"
-#include "boomsph/sweep.hpp"
+#include "io/case_file.hpp"
+#include "core/errors.hpp"
+#include "post/sweep.hpp"
 
 #include "test_util.hpp"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "boomsph/output.hpp"
+#include "io/output.hpp"
 
 #include "test_util.hpp"
 

@@ -1,4 +1,4 @@
-// Validation of the flume's moving parts (SPEC 2 and 5; docs/validation.md): the oil inlet's
+// Validation of the flume's moving parts (docs/model.md §3.3-§3.5 and §7; docs/validation.md): the oil inlet's
 // released volume, the flap wave maker against linear wave-maker theory and the porous
 // absorber's reflection.
 #include <algorithm>
@@ -16,7 +16,7 @@ namespace {
 
 // ---------- the oil inlet ----------
 
-// SPEC 2: the inlet releases speed x width x duration (0.2 m/s x 1 m x 2 s = 0.4 m^2 in the
+// docs/model.md §3.5: the inlet releases speed x width x duration (0.2 m/s x 1 m x 2 s = 0.4 m^2 in the
 // paper's cases). Rows used to be made at t = 0 and then every dx of motion, each particle
 // carrying dx^2 with the row count rounded, which released 0.486 m^2 at dx = 0.094 (+21%) and
 // 0.4175 m^2 at dx = 0.047 (+4.4%).

@@ -1,4 +1,4 @@
-// Validation against theory and experiment (SPEC 5; docs/validation.md). Each test runs a case of
+// Validation against theory and experiment (docs/model.md §7; docs/validation.md). Each test runs a case of
 // cases/validation at a resolution that fits in CI and checks it with the tolerance written here.
 #include <cmath>
 #include <numbers>

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "boomsph/output.hpp"
+#include "io/output.hpp"
 
 #include "test_util.hpp"
 

@@ -1,0 +1,358 @@
+// A whole run: outputs every output interval, checkpoints, signals, resume, the summary and
+// the verdict line.
+#include "run.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "flume/oil.hpp"
+#include "flume/simulation.hpp"
+#include "io/case_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/exit_status.hpp"
+#include "io/json_file.hpp"
+#include "io/output.hpp"
+#include "io/probe.hpp"
+#include "post/render.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace boomsph {
+
+std::string version() { return BOOMSPH_VERSION; }
+
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int s) { g_signal.store(s); }
+
+// ---------- one output ----------
+std::string csv_header(const Case& c, bool flume) {
+  std::string h = "t";
+  for (const auto& g : c.gauges) {
+    h += ',';
+    h += g.name;
+  }
+  h += ",step,dt,kinetic_energy,fluid_particles";
+  if (flume)
+    h += ",oil_released,oil_not_released,oil_contained,oil_escaped,oil_escaped_fraction,oil_mass_error,boom_x,boom_y,"
+         "boom_vy,boom_fx,boom_fy";
+  return h;
+}
+
+std::string fmtnum(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("nan"); }
+
+std::string csv_row(const Simulation& sim, const OilTracker& oil) {
+  const Case& c = sim.config();
+  const Particles& P = sim.particles();
+  std::string row = fmtnum(sim.time());
+  if (!c.gauges.empty()) {
+    std::vector<double> vol(P.size());
+    std::vector<std::uint8_t> use(P.size());
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      vol[i] = P.mass[i] / P.rho[i];
+      use[i] = P.is_fluid(i);
+    }
+    const Interpolator I(P.x, P.y, vol, use, sim.kernel());
+    for (const auto& g : c.gauges) {
+      double v = std::numeric_limits<double>::quiet_NaN();
+      switch (g.type) {
+        case GaugeDef::Type::Pressure: v = I.at(g.point[0], g.point[1], P.p); break;
+        case GaugeDef::Type::Elevation: v = I.elevation(g.x); break;
+        case GaugeDef::Type::Front: {
+          double xm = -1e300;
+          for (std::size_t i = 0; i < P.size(); ++i)
+            if (P.is_fluid(i) && P.phase[i] == g.phase) xm = std::max(xm, P.x[i]);
+          if (xm > -1e300) v = xm;
+          break;
+        }
+      }
+      row += ',';
+      row += fmtnum(v);
+    }
+  }
+  double ke = 0;
+  std::size_t nf = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i)) {
+      ke += 0.5 * P.mass[i] * (P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i]);
+      ++nf;
+    }
+  row += fmt::format(",{},{},{},{}", sim.steps(), fmtnum(sim.dt()), fmtnum(ke), nf);
+  if (oil.active()) {
+    const OilAccount a = oil.account(sim);
+    const Boom* b = sim.boom();
+    row += fmt::format(",{},{},{},{},{},{}", fmtnum(a.released), fmtnum(a.not_released), fmtnum(a.contained),
+                       fmtnum(a.escaped), fmtnum(a.escaped_fraction), fmtnum(a.mass_error));
+    row += fmt::format(",{},{},{},{},{}", fmtnum(b->xc), fmtnum(b->yc), fmtnum(b->vy), fmtnum(b->fx), fmtnum(b->fy));
+  }
+  return row;
+}
+
+void write_csv(const std::string& dir, const Case& c, bool flume, const std::vector<std::string>& rows) {
+  std::string s = csv_header(c, flume) + "\n";
+  for (const auto& r : rows) s += r + "\n";
+  write_file_atomic(dir + "/timeseries.csv", s);
+}
+
+bool boom_done(const Simulation& sim) {
+  const Boom* b = sim.config().boom.enabled ? sim.boom() : nullptr;
+  if (!b) return false;
+  const double s = sim.config().boom.speed;
+  return (s > 0 && b->xc <= sim.config().boom.x_end) || (s < 0 && b->xc >= sim.config().boom.x_end);
+}
+
+json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& st, double wall, int threads,
+                  const std::string& status) {
+  const Case& c = sim.config();
+  json j;
+  j["case"] = c.name;
+  j["case_file"] = c.file;
+  j["version"] = version();
+  j["status"] = status;
+  j["particles"] = sim.particles().size();
+  j["fluid_particles"] = sim.fluid_count();
+  j["steps"] = sim.steps();
+  j["simulated_time"] = sim.time();
+  j["wall_seconds"] = wall;
+  j["particle_steps_per_second"] = wall > 0 ? static_cast<double>(sim.fluid_count()) * static_cast<double>(sim.steps()) / wall : 0.0;
+  j["threads"] = threads;
+  j["dx"] = c.dx;
+  j["h"] = c.h();
+  j["kernel"] = kernel_name(c.kernel);
+  j["sound_speed"] = sim.sound_speed();
+  j["snapshots"] = st.pvd.size();
+  const auto& tm = sim.times();
+  j["phase_seconds"] = {{"neighbour_search", tm.neighbour}, {"interactions", tm.interaction},
+                        {"integration", tm.integration}, {"bodies", tm.bodies}, {"output", tm.output}};
+  if (oil.active()) {
+    const OilAccount a = oil.account(sim);
+    j["oil_released"] = a.released;
+    j["oil_contained"] = a.contained;
+    j["oil_escaped"] = a.escaped;
+    j["oil_escaped_fraction"] = a.escaped_fraction;
+    j["oil_escaped_after_transient"] = oil.escaped_after_transient();
+    j["oil_escaped_in_transient"] = oil.escaped_early();
+    j["oil_mass_error"] = a.mass_error;
+    j["failed"] = oil.failed();
+    j["failure_mode"] = oil.modes();
+    j["failure_time"] = oil.failed() ? json(oil.failure_time()) : json(nullptr);
+    j["boom_submerged"] = oil.submerged();
+    j["boom_lost"] = oil.boom_lost();
+    j["submergence_time"] = oil.submerged() ? json(oil.submerged_time()) : json(nullptr);
+    j["transient_end"] = oil.transient_end() >= 0 ? json(oil.transient_end()) : json(nullptr);
+    json mv;
+    for (int k = 0; k < kFailureModes; ++k)
+      mv[failure_mode_name(static_cast<FailureMode>(k))] = oil.mode_volume()[static_cast<std::size_t>(k)];
+    j["escaped_volume_by_mode"] = mv;
+    if (const Boom* b = sim.boom()) {
+      j["boom_mass"] = b->mass;
+      j["boom_draft"] = b->draft;
+      j["boom_x"] = b->xc;
+      j["boom_y"] = b->yc;
+      // the boom reached boom.x_end (false: time.end, a stop or a sinking boom ended the run
+      // before the whole tow, so "held" is for a shorter tow); null for a boom that is not towed
+      j["tow_complete"] = c.boom.speed != 0 ? json(boom_done(sim)) : json(nullptr);
+    }
+  }
+  return j;
+}
+
+int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st, int threads, bool progress,
+         long stop_after_steps) {
+  const Case& c = sim.config();
+  const bool flume = oil.active();
+  const bool tty = progress && ::isatty(STDOUT_FILENO);
+  const auto t_start = std::chrono::steady_clock::now();
+  auto wall = [&] {
+    return st.wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  };
+  const double ck_interval = c.checkpoint_interval > 0 ? c.checkpoint_interval : c.t_end / 10.0;
+  double next_ck = (std::floor(sim.time() / ck_interval + 1e-9) + 1) * ck_interval;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  g_signal.store(0);
+  double last_print = -1;
+  long steps_this = 0;
+  fs::create_directories(dir + "/snapshots");
+
+  auto do_output = [&] {
+    const double t0 = omp_get_wtime();
+    const std::string name = fmt::format("snapshots/snap_{:05d}.vtu", st.output_index);
+    if (c.snapshots) {
+      write_vtu(dir + "/" + name, sim.particles(), sim.time());
+      st.pvd.emplace_back(sim.time(), name);
+      write_pvd(dir + "/snapshots.pvd", st.pvd);
+    }
+    st.csv_rows.push_back(csv_row(sim, oil));
+    write_csv(dir, c, flume, st.csv_rows);
+    render_run_pictures(dir, sim, st.output_index, st.pictures_done);
+    ++st.output_index;
+    st.next_output = static_cast<double>(st.output_index) * c.output_interval;
+    sim.times().output += omp_get_wtime() - t0;
+  };
+
+  if (st.output_index == 0) do_output();
+  const double eps = 1e-9 * c.t_end;
+  while (sim.time() < c.t_end - eps && !boom_done(sim) && !oil.boom_lost()) {
+    if (c.max_steps > 0 && sim.steps() >= c.max_steps) break;
+    const double cap = std::min(st.next_output, c.t_end) - sim.time();
+    sim.step(cap > eps ? cap : 0);
+    oil.update(sim);
+    ++steps_this;
+    if (sim.time() >= st.next_output - eps) do_output();
+    if (sim.time() >= next_ck - eps) {
+      write_checkpoint(dir, sim, oil, st, wall());
+      next_ck += ck_interval;
+    }
+    if (stop_after_steps > 0 && steps_this >= stop_after_steps) g_signal.store(SIGTERM);
+    const int sig = g_signal.load();
+    if (sig != 0) {
+      write_checkpoint(dir, sim, oil, st, wall());
+      write_file_atomic(dir + "/summary.json",
+                        summary_json(sim, oil, st, wall(), threads, "interrupted").dump(2) + "\n");
+      if (tty) fmt::print("\n");
+      fmt::print(stderr, "boomsph: stopped by signal {} at t = {:.6g} s (step {}); checkpoint written.\n"
+                         "  resume with: boomsph resume {}\n", sig, sim.time(), sim.steps(), dir);
+      return exit_status_of_signal(sig);
+    }
+    if (tty) {
+      const double w = wall();
+      if (w - last_print > 0.5) {
+        last_print = w;
+        const double pps = static_cast<double>(sim.fluid_count()) * static_cast<double>(sim.steps() - st.steps_before) /
+                           std::max(1e-9, w - st.wall_before);
+        const double rate = (sim.time()) / std::max(1e-9, w);
+        const double eta = rate > 0 ? (c.t_end - sim.time()) / rate : 0;
+        fmt::print("\r t = {:8.4f} / {:.4g} s  steps {:8d}  {:.3g} particle-steps/s  ETA {:6.0f} s   ", sim.time(),
+                   c.t_end, sim.steps(), pps, eta);
+        std::fflush(stdout);
+      }
+    }
+  }
+  const double last_out = st.output_index > 0 ? static_cast<double>(st.output_index - 1) * c.output_interval : -1.0;
+  if (st.csv_rows.empty() || sim.time() > last_out + eps) do_output();
+  if (tty) fmt::print("\n");
+  if (oil.boom_lost())
+    fmt::print(stderr,
+               "boomsph: the boom sank to the flume bottom at t = {:.4g} s (under water since t = {:.4g} s): failure "
+               "by submergence; the run ends here\n",
+               sim.time(), oil.submerged_time());
+  write_checkpoint(dir, sim, oil, st, wall());
+  const json j = summary_json(sim, oil, st, wall(), threads, "finished");
+  write_file_atomic(dir + "/summary.json", j.dump(2) + "\n");
+  finish_run_pictures(dir, sim, st.pvd);
+  fmt::print("boomsph: finished at t = {:.4g} s ({} steps, {:.0f} s)", sim.time(), sim.steps(), wall());
+  if (flume) fmt::print(": {}", oil.outcome(oil.account(sim)));
+  if (flume && c.boom.enabled && c.boom.speed != 0 && !boom_done(sim) && !oil.boom_lost()) {
+    const bool by_end = sim.time() >= c.t_end - eps;  // else time.max_steps stopped it
+    if (const Boom* b = sim.boom())
+      fmt::print("\n  the tow is not complete: {} with the boom at x = {:.3g} m, before boom.x_end = {:.3g} m, so "
+                 "the verdict is for a shorter tow; {}",
+                 by_end ? fmt::format("time.end = {:.4g} s came", c.t_end)
+                        : fmt::format("time.max_steps = {} ended the run at t = {:.4g} s", c.max_steps, sim.time()),
+                 b->xc, c.boom.x_end,
+                 by_end ? fmt::format("continue it with: boomsph resume {} --end T", dir)
+                        : std::string("raise time.max_steps"));
+  }
+  fmt::print("\n  results in {} (summary.json, timeseries.csv, report.html)\n", dir);
+  return 0;
+}
+
+bool dir_holds_run(const std::string& dir) {
+  return fs::exists(dir + "/summary.json") || fs::exists(dir + "/checkpoint.bin") || fs::exists(dir + "/timeseries.csv") ||
+         fs::exists(dir + "/run.json");
+}
+
+}  // namespace
+
+int run_case(const RunOptions& opt) {
+  return guarded([&] {
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    const Case c = load_case(opt.case_path, opt.overrides);
+    if (opt.out_dir.empty()) throw CaseError("no output folder given (--out DIR)");
+    if (fs::exists(opt.out_dir) && !fs::is_directory(opt.out_dir))
+      throw IoError(fmt::format("{}: exists and is not a folder", opt.out_dir));
+    if (dir_holds_run(opt.out_dir) && !opt.force)
+      throw IoError(fmt::format("{}: holds another run; use --force to overwrite it, or choose another --out",
+                                opt.out_dir));
+    Simulation sim(c);  // built before anything is removed: a case that fails here destroys nothing
+    if (opt.force && dir_holds_run(opt.out_dir)) {
+      for (const char* f : {"summary.json", "checkpoint.bin", "timeseries.csv", "run.json", "snapshots.pvd", "case.toml",
+                            "report.html"})
+        fs::remove(opt.out_dir + "/" + f);
+      fs::remove_all(opt.out_dir + "/snapshots");
+      fs::remove_all(opt.out_dir + "/pictures");
+    }
+    fs::create_directories(opt.out_dir);
+    // keep the case with the run, so that resume and reports need nothing else
+    fs::copy_file(opt.case_path, opt.out_dir + "/case.toml", fs::copy_options::overwrite_existing);
+    json rj;
+    rj["case_file"] = fs::absolute(opt.case_path).string();
+    rj["overrides"] = opt.overrides;
+    rj["version"] = version();
+    rj["case_name"] = c.name;
+    write_file_atomic(opt.out_dir + "/run.json", rj.dump(2) + "\n");
+    const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+    OilTracker oil(sim);
+    RunState st;
+    return loop(opt.out_dir, sim, oil, st, threads, opt.progress, opt.stop_after_steps);
+  });
+}
+
+int resume_run(const std::string& dir, int threads_opt, bool progress, long stop_after_steps, double end) {
+  return guarded([&] {
+    if (threads_opt > 0) omp_set_num_threads(threads_opt);
+    if (!fs::exists(dir + "/run.json"))
+      throw IoError(fmt::format("{}/run.json: not found: {} holds no boomsph run", dir, dir));
+    const auto read = read_json_file(dir + "/run.json");
+    if (!read || !read->is_object()) throw IoError(fmt::format("{}/run.json: unreadable (not JSON)", dir));
+    json rj = *read;
+    auto overrides = rj.value("overrides", std::vector<std::string>{});
+    if (end > 0) {
+      // a longer run: time.end=END joins the run's overrides (replacing an earlier one)
+      std::erase_if(overrides, [](const std::string& o) { return o.rfind("time.end=", 0) == 0; });
+      overrides.push_back(fmt::format("time.end={}", end));  // shortest exact form
+    }
+    Case c = load_case(dir + "/case.toml", overrides);
+    c.name = rj.value("case_name", c.name);
+    c.file = rj.value("case_file", c.file);
+    Simulation sim(c);
+    OilTracker oil(sim);
+    RunState st;
+    read_checkpoint(dir, sim, oil, st);
+    const int threads = threads_opt > 0 ? threads_opt : omp_get_max_threads();
+    if (end > 0) {
+      if (end <= sim.time() * (1 + 1e-9))
+        throw CaseError(fmt::format("--end {:.6g}: the run in {} is already at t = {:.6g} s; give a later time", end,
+                                    dir, sim.time()));
+      if (boom_done(sim) || oil.boom_lost())
+        throw CaseError(fmt::format("--end {:.6g}: the run in {} ended because its boom {} (t = {:.6g} s); a later "
+                                    "time.end cannot continue it",
+                                    end, dir, oil.boom_lost() ? "sank to the flume bottom" : "reached boom.x_end",
+                                    sim.time()));
+      rj["overrides"] = overrides;
+      write_file_atomic(dir + "/run.json", rj.dump(2) + "\n");
+    }
+    if (sim.time() >= c.t_end * (1 - 1e-9) || boom_done(sim) || oil.boom_lost()) {
+      fmt::print(stderr, "boomsph: {} is already finished (t = {:.6g} s)\n", dir, sim.time());
+      return 0;
+    }
+    return loop(dir, sim, oil, st, threads, progress, stop_after_steps);
+  });
+}
+
+}  // namespace boomsph

@@ -1,0 +1,84 @@
+#pragma once
+// What the solver computes: the phases and every physics and numerics setting of the core
+// (docs/model.md §2 gives each with its default and reason). A case (flume/case.hpp) is a Model
+// plus the geometry and outputs around it; the core sees only this part.
+#include <string>
+#include <vector>
+
+#include "core/kernel.hpp"
+#include "core/vec.hpp"
+
+namespace boomsph {
+
+/// What a phase is for: the carrier fluid (the water the flume is filled with, the medium the
+/// boom floats in) or an oil (what the boom is to hold, and what the oil account counts).
+enum class PhaseRole { Carrier, Oil };
+
+struct PhaseDef {
+  std::string name;
+  double rho0 = 1000.0;
+  double nu = 1e-6;
+  PhaseRole role = PhaseRole::Oil;
+};
+
+struct Model {
+  double dx = 0.01;
+  double h_over_dx = 1.3;
+  KernelType kernel = KernelType::NewCubic;
+  std::vector<PhaseDef> phases;
+
+  // physics
+  Vec2 gravity{0.0, -9.81};
+  double sound_speed = 0.0;  // 0: automatic
+  int shepard_interval = 30; // 0: off
+  double free_surface_beta = 0.9;  // 0: off
+  double interface_cp = 0.2;
+  double smagorinsky_cs = 0.12;    // 0: off
+  double yoshizawa_ci = 0.0066;
+  double delta_sph = 0.0;          // 0: off
+  double artificial_viscosity = 0.0;
+  bool laminar_viscosity = true;
+  bool wall_no_slip = true;
+  // pressure a wall particle carries: "extrapolated" (Shepard average of the fluid around it plus
+  // the hydrostatic term, Adami et al. 2012), "mirror" (the paper's (20): p_b = p_a), or
+  // "mirror_hydrostatic" (p_b = p_a + rho_a g.(r_b - r_a))
+  enum class WallPressure { Extrapolated, Mirror, MirrorHydrostatic } wall_pressure = WallPressure::Extrapolated;
+  // pressure term of the momentum equation: eq. (13)'s (p_a/rho_a^2 + p_b/rho_b^2) m_b, or
+  // Colagrossi & Landrini's (p_a + p_b)/(rho_a rho_b) m_b, consistent across a density jump
+  enum class PressureForm { Paper, Colagrossi } pressure_form = PressureForm::Paper;
+  bool hydrostatic_init = true;
+  bool kernel_correction = true;   // corrected kernel gradient in the pressure term (Bonet & Lok)
+  Vec2 body_force{0.0, 0.0};       // extra uniform acceleration (Poiseuille driving force)
+
+  // time stepping
+  double cfl = 0.2;
+  double dt_min = 1e-9;
+  double dt_max = 1e-2;
+  // time integrator: "position_verlet" (two neighbour passes a step, the default) or "verlet"
+  // (DualSPHysics' Verlet: one fused pass, v and rho from two levels back, an Euler step every
+  // verlet_steps steps; no kernel correction or Smagorinsky stress)
+  enum class Scheme { PositionVerlet, Verlet } scheme = Scheme::PositionVerlet;
+  long verlet_steps = 40;
+
+  bool periodic_x = false;
+
+  double h() const { return h_over_dx * dx; }
+  /// Index of the phase called `name`, -1 if none.
+  int phase_index(const std::string& name) const {
+    for (std::size_t i = 0; i < phases.size(); ++i)
+      if (phases[i].name == name) return static_cast<int>(i);
+    return -1;
+  }
+  /// Index of the carrier phase (the water), -1 if the model has none.
+  int carrier_phase() const {
+    for (std::size_t i = 0; i < phases.size(); ++i)
+      if (phases[i].role == PhaseRole::Carrier) return static_cast<int>(i);
+    return -1;
+  }
+  bool is_oil(int phase) const {
+    return phase >= 0 && static_cast<std::size_t>(phase) < phases.size() &&
+           phases[static_cast<std::size_t>(phase)].role == PhaseRole::Oil;
+  }
+};
+
+}  // namespace boomsph

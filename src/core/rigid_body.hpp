@@ -1,0 +1,39 @@
+#pragma once
+// A rigid body made of particles (kind Body): its pose and velocity, the fluid's force on it
+// (eq. 22, summed from the reactions (21) of its particles) and the placing of its particles
+// from its pose. How it moves is its subclass's: a prescribed motion (flume/flap.hpp) or a
+// towed body free to heave (flume/boom.hpp).
+#include <string>
+
+#include "core/component.hpp"
+
+namespace boomsph {
+
+class RigidBody : public Component {
+public:
+  RigidBody(int index, std::string label) : index_(index), label_(std::move(label)) {}
+  const char* name() const override { return label_.c_str(); }
+  /// The body index its particles carry (Particles::body).
+  int index() const { return index_; }
+
+  // pose: reference point (hinge or centre of mass) and angle; velocity; mass properties
+  double xc = 0, yc = 0, theta = 0;
+  double vx = 0, vy = 0, omega = 0;
+  double mass = 0, inertia = 0;
+  double fx = 0, fy = 0, torque = 0;  // fluid force on the body, eq. (22)
+  std::size_t particles = 0;
+
+  /// Place its particles (position and velocity) from the pose: x = xc + R(theta) l,
+  /// v = (vx, vy) + omega x (x - xc).
+  void place_particles(System& S) const;
+  /// Store the pose and velocity, and the force it was last given.
+  void save(ArchiveWriter& w) const override;
+  void load(ArchiveReader& r) override;
+  double max_speed(const System&) const override;
+
+private:
+  int index_;
+  std::string label_;
+};
+
+}  // namespace boomsph

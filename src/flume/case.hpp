@@ -1,0 +1,143 @@
+#pragma once
+// A case: everything a run needs, as plain data: the model the core solves (core/model.hpp) and
+// the flume, bodies, inlet, gauges and outputs around it. io/case_file reads it from a TOML case
+// file (docs/case-format.md); nothing here reads or writes files.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/model.hpp"
+#include "core/vec.hpp"
+
+namespace boomsph {
+
+using Polygon = std::vector<Vec2>;
+
+struct FluidRegion {
+  int phase = 0;
+  bool is_box = true;
+  Vec2 min{0, 0}, max{0, 0};  // box
+  Polygon polygon;            // polygon (if !is_box)
+  Vec2 velocity{0, 0};
+  std::string where;          // "file:line" for messages
+};
+
+struct WallDef {
+  enum class Type { Box, Polyline, Polygon } type = Type::Box;
+  Vec2 min{0, 0}, max{0, 0};  // box: the fluid side is inside
+  bool open_top = true;       // box: no lid
+  Polygon points;             // polyline (open) or polygon (filled solid)
+  int layers = 3;
+  std::string side = "right"; // polyline: which side of the walking direction the layers go
+  std::string where;
+};
+
+struct GaugeDef {
+  enum class Type { Pressure, Elevation, Front } type = Type::Pressure;
+  std::string name;
+  Vec2 point{0, 0};  // pressure
+  double x = 0;      // elevation
+  int phase = 0;     // front
+};
+
+struct FlumeDef {
+  bool enabled = false;
+  double length = 18.0, depth = 2.5, wall_height = 3.5;
+  int layers = 3;
+};
+
+struct WaveMakerDef {
+  bool enabled = false;
+  double amplitude_deg = 0.0;  // theta(t) = A sin(2 pi t / T)
+  double period = 2.0;
+  double hinge_x = 0.0, hinge_y = 0.0;
+  double height = 3.5;         // flap length from the hinge
+  int layers = 3;
+};
+
+struct AbsorberDef {
+  enum class Profile { Uniform, Ramp };
+  bool enabled = false;
+  double x0 = 16.0, x1 = 18.0;
+  double d = 0.05, n_w = 0.5;  // grain size, porosity
+  double Kp = 0, Cf = 0;       // from (25)-(26)
+  Profile profile = Profile::Uniform;  // the paper's layer: the drag of (24) in full over [x0, x1]
+  double ramp_power = 2.0;             // Ramp: the drag grows as ((x - x0) / (x1 - x0))^ramp_power
+  double scale = 1.0;                  // a factor on the drag
+
+  /// The factor on the drag of (24) for a fluid particle at x: 0 outside [x0, x1]; inside,
+  /// `scale` (Uniform) or `scale` ((x - x0) / (x1 - x0))^ramp_power (Ramp).
+  double weight(double x) const {
+    if (!enabled || !(x >= x0 && x <= x1)) return 0.0;
+    if (profile == Profile::Uniform) return scale;
+    return scale * std::pow((x - x0) / (x1 - x0), ramp_power);
+  }
+};
+
+struct InletDef {
+  bool enabled = false;
+  int phase = 1;
+  double x_center = 8.0, width = 1.0, speed = 0.2, duration = 2.0;
+  double y = -1;  // bottom of the creation zone; default: still-water level + dx/2
+};
+
+struct BoomDef {
+  bool enabled = false;
+  double x0 = 13.0;          // float centre at start
+  double float_width = 0.30, float_height = 0.40, skirt_length = 0.75;
+  double skirt_angle_deg = 0.0;
+  double speed = 0.7;        // towing speed toward -x
+  double ramp = 0.5;         // ramp-up time
+  double mass = -1;          // kg per metre; <0: waterline at float mid-height
+  double waterline = -1;     // y of still water for the auto mass (default: flume depth)
+  double x_end = 3.0;        // the run ends when the boom centre reaches this x
+  bool free_heave = true;
+  bool free_rotation = false;
+  int layers = 2;
+  std::vector<Polygon> shapes;  // custom shape (body frame, origin at the float's centre)
+};
+
+struct FailureDef {
+  double threshold = 0.05;   // escaped fraction
+  double transient = -1;     // forgive escape this long after the boom meets the oil (s; default 2)
+  double submergence = -1;   // the boom is submerged when its top is this far below the still
+                             // waterline (m; default: its design freeboard)
+  double submergence_time = 1.0;  // ... for this long (s): then it has failed by submergence
+  double contact_distance = 0.5;  // the boom meets the oil when an oil particle is this close in
+                                  // front of its face (m): the transient starts then
+};
+
+struct Case : Model {
+  std::string file;  // path of the case file
+  std::string name, description;
+
+  // time
+  double t_end = 1.0;
+  double output_interval = 0.1;
+  long max_steps = 0;  // 0: unlimited
+
+  // domain
+  bool domain_auto = true;
+  Vec2 domain_min{0, 0}, domain_max{0, 0};
+
+  // output
+  bool snapshots = true;
+  double checkpoint_interval = -1;  // <0: 10% of the run
+  std::vector<double> picture_times;
+  int picture_every = 0;            // every N-th snapshot
+  bool animation = false;
+  std::vector<double> zoom;         // [xmin, xmax, ymin, ymax] around the boom, optional
+
+  std::vector<FluidRegion> fluids;
+  std::vector<WallDef> walls;
+  std::vector<GaugeDef> gauges;
+  FlumeDef flume;
+  WaveMakerDef wavemaker;
+  AbsorberDef absorber;
+  InletDef inlet;
+  std::vector<FluidRegion> slicks;
+  BoomDef boom;
+  FailureDef failure;
+};
+
+}  // namespace boomsph

@@ -1,0 +1,193 @@
+#include "flume/oil.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace boomsph {
+
+const char* failure_mode_name(FailureMode m) {
+  switch (m) {
+    case FailureMode::Entrainment: return "entrainment";
+    case FailureMode::Drainage: return "drainage";
+    case FailureMode::CriticalAccumulation: return "critical_accumulation";
+    case FailureMode::SplashOver: return "splash_over";
+    case FailureMode::Planing: return "planing";
+  }
+  return "?";
+}
+
+bool boom_meets_oil(double x_face, double x_oil, double contact_distance, double x_source_min) {
+  return x_face - x_oil < contact_distance || x_face <= x_source_min;
+}
+
+OilTracker::OilTracker(const Simulation& sim) {
+  const Case& c = sim.config();
+  carrier_ = c.carrier_phase();
+  active_ = c.boom.enabled && carrier_ >= 0;
+  transient_ = c.failure.transient >= 0 ? c.failure.transient : 2.0;
+  threshold_ = c.failure.threshold;
+  for (std::size_t p = 0; p < c.phases.size(); ++p)
+    if (static_cast<int>(p) != carrier_) initial_oil_mass_ += sim.initial_phase_mass(static_cast<int>(p));
+  if (c.inlet.enabled && c.inlet.phase != carrier_) x_source_min_ = c.inlet.x_center - 0.5 * c.inlet.width;
+  for (const auto& s : c.slicks) {
+    if (s.phase == carrier_) continue;
+    if (s.is_box) x_source_min_ = std::min(x_source_min_, s.min[0]);
+    for (const auto& v : s.polygon) x_source_min_ = std::min(x_source_min_, v[0]);
+  }
+}
+
+void OilTracker::update(const Simulation& sim) {
+  if (!active_) return;
+  const Boom* b = sim.boom();
+  if (!b) return;
+  const Case& c = sim.config();
+  const Particles& P = sim.particles();
+  const double x_trail = b->xc + b->x_trail_local;
+  const double x_face = b->xc - 0.5 * c.boom.float_width;
+  const double y_float_bottom = b->yc - 0.5 * c.boom.float_height;
+  const double t = sim.time();
+  {
+    const double depth = c.failure.submergence >= 0 ? c.failure.submergence : b->y_top_local;
+    const bool under = b->yc + b->y_top_local < c.boom.waterline - depth;
+    if (!under) under_since_ = -1;
+    else if (under_since_ < 0) under_since_ = t;
+    // the lowest point of a rotated boom is not tracked: the skirt tip stands for it
+    boom_lost_ = under && c.flume.enabled && b->yc + b->y_skirt_local < 2.0 * c.dx;
+    if (submerged_time_ < 0 && ((under && t - under_since_ >= c.failure.submergence_time) || boom_lost_)) {
+      submerged_time_ = under_since_ >= 0 ? under_since_ : t;
+      if (failure_time_ < 0 || submerged_time_ < failure_time_) failure_time_ = submerged_time_;
+    }
+  }
+  std::vector<std::size_t> fresh;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i) || P.phase[i] == carrier_) continue;
+    const auto id = static_cast<std::size_t>(P.id[i]);
+    if (id >= crossed.size()) crossed.resize(id + 1024, 0);
+    if (t_contact_ < 0 && P.x[i] < x_trail && boom_meets_oil(x_face, P.x[i], c.failure.contact_distance, x_source_min_))
+      t_contact_ = t;
+    if (!crossed[id] && P.x[i] > x_trail) fresh.push_back(i);
+  }
+  if (fresh.empty()) return;
+  // head thickness of the contained slick within 0.5 m in front of the boom
+  double ytop = -1e300, ybot = 1e300;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i) || P.phase[i] == carrier_) continue;
+    if (P.x[i] <= x_face && P.x[i] > x_face - 0.5) {
+      ytop = std::max(ytop, P.y[i]);
+      ybot = std::min(ybot, P.y[i]);
+    }
+  }
+  const double head = ytop > ybot ? ytop - ybot + c.dx : 0.0;
+  const double skirt_tip = b->yc + b->y_skirt_local;
+  const double draft_now = c.boom.waterline - skirt_tip;
+  const double support2 = sim.kernel().support() * sim.kernel().support();
+  for (std::size_t i : fresh) {
+    crossed[static_cast<std::size_t>(P.id[i])] = 1;
+    const double vol = P.mass[i] / sim.rho0()[static_cast<std::size_t>(P.phase[i])];
+    FailureMode m;
+    if (P.y[i] > y_float_bottom) {
+      m = FailureMode::SplashOver;
+    } else if (c.boom.skirt_angle_deg > 15.0 || draft_now < 0.75 * b->draft) {
+      m = FailureMode::Planing;
+    } else if (head >= 0.8 * draft_now) {
+      m = FailureMode::CriticalAccumulation;
+    } else {
+      int near = 0;
+      for (std::size_t j = 0; j < P.size(); ++j) {
+        if (j == i || !P.is_fluid(j) || P.phase[j] == carrier_) continue;
+        const double rx = P.x[j] - P.x[i], ry = P.y[j] - P.y[i];
+        if (rx * rx + ry * ry < support2) ++near;
+      }
+      m = near < 3 ? FailureMode::Entrainment : FailureMode::Drainage;
+    }
+    mode_volume_[static_cast<std::size_t>(m)] += vol;
+    if (t_contact_ >= 0 && t > t_contact_ + transient_) escaped_late_ += vol;
+    else escaped_early_ += vol;
+  }
+  // The run fails when the escaped fraction passes the threshold, the initial transient being
+  // forgiven at most the threshold itself ("a little oil escapes at first"): what escaped in the
+  // transient counts beyond that.
+  if (failure_time_ < 0) {
+    const OilAccount a = account(sim);
+    if (a.released > 0) {
+      const double early = escaped_early_ / a.released, late = escaped_late_ / a.released;
+      if (early + late - std::min(early, threshold_) > threshold_) failure_time_ = t;
+    }
+  }
+}
+
+OilAccount OilTracker::account(const Simulation& sim) const {
+  OilAccount a;
+  const Case& c = sim.config();
+  const Particles& P = sim.particles();
+  const Boom* b = active_ ? sim.boom() : nullptr;
+  const double x_trail = b ? b->xc + b->x_trail_local : 1e300;
+  double mass = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i) || P.phase[i] == carrier_) continue;
+    const double vol = P.mass[i] / sim.rho0()[static_cast<std::size_t>(P.phase[i])];
+    mass += P.mass[i];
+    a.released += vol;
+    if (P.x[i] > x_trail) a.escaped += vol;
+    else a.contained += vol;
+  }
+  if (c.inlet.enabled && sim.time() <= c.inlet.duration) {
+    const double rho = sim.rho0()[static_cast<std::size_t>(c.inlet.phase)];
+    a.not_released = std::max(0.0, (sim.inlet_mass_planned() - sim.inlet_mass_released()) / rho);
+  }
+  a.escaped_fraction = a.released > 0 ? a.escaped / a.released : 0.0;
+  const double expect = initial_oil_mass_ + sim.inlet_mass_released();
+  a.mass_error = expect > 0 ? std::abs(mass - expect) / expect : 0.0;
+  return a;
+}
+
+std::vector<std::string> OilTracker::modes() const {
+  std::vector<std::string> out;
+  if (!failed()) return out;
+  if (submerged()) out.emplace_back("submergence");
+  double total = 0;
+  for (double v : mode_volume_) total += v;
+  std::vector<int> idx{0, 1, 2, 3, 4};
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return mode_volume_[a] > mode_volume_[b]; });
+  for (int k : idx)
+    if (total > 0 && mode_volume_[static_cast<std::size_t>(k)] >= 0.1 * total)
+      out.emplace_back(failure_mode_name(static_cast<FailureMode>(k)));
+  return out;
+}
+
+std::string OilTracker::outcome(const OilAccount& a) const {
+  const std::string lost = fmt::format("{:.1f}% of the released oil escaped", 100.0 * a.escaped_fraction);
+  if (failed()) {
+    std::string m;
+    for (const auto& s : modes()) {
+      if (!m.empty()) m += ", ";
+      for (char ch : s) m += ch == '_' ? ' ' : ch;
+    }
+    return fmt::format("the boom failed at t = {:.2f} s ({}); {}", failure_time_, m.empty() ? "mode not named" : m, lost);
+  }
+  if (t_contact_ < 0)
+    return std::string(kNoContactVerdict) + "; " + lost;
+  return fmt::format("the boom held the oil: {} (it fails beyond {:.3g}% after the initial transient)", lost,
+                     100.0 * threshold_);
+}
+
+void OilTracker::save(ArchiveWriter& w) const {
+  w.vec(crossed);
+  for (double v : mode_volume_) w.pod(v);
+  w.pod(escaped_late_), w.pod(t_contact_), w.pod(failure_time_), w.pod(escaped_early_);
+  w.pod(submerged_time_), w.pod(under_since_), w.pod(static_cast<std::uint8_t>(boom_lost_));
+}
+
+void OilTracker::load(ArchiveReader& r) {
+  crossed = r.vec<std::uint8_t>();
+  for (double& v : mode_volume_) v = r.pod<double>();
+  escaped_late_ = r.pod<double>(), t_contact_ = r.pod<double>(), failure_time_ = r.pod<double>();
+  escaped_early_ = r.pod<double>();
+  submerged_time_ = r.pod<double>();
+  under_since_ = r.pod<double>();
+  boom_lost_ = r.pod<std::uint8_t>() != 0;
+}
+
+}  // namespace boomsph

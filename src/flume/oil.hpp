@@ -1,0 +1,91 @@
+#pragma once
+// Oil accounting and boom failure (docs/model.md §4): where the oil is relative to the boom,
+// and how the oil that escaped got past it.
+#include <array>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/archive.hpp"
+#include "flume/boom.hpp"
+#include "flume/simulation.hpp"
+
+namespace boomsph {
+
+enum class FailureMode { Entrainment = 0, Drainage, CriticalAccumulation, SplashOver, Planing };
+constexpr int kFailureModes = 5;
+const char* failure_mode_name(FailureMode m);
+
+/// The verdict of a finished run in which the boom never met the oil (the run's final line,
+/// boomsph critical's report and critical.json say it in these words).
+inline constexpr const char* kNoContactVerdict =
+    "no verdict: the oil never reached the boom (raise time.end or start the boom nearer)";
+
+/// The boom has met the oil (the forgiven transient starts there), for an oil particle at x_oil
+/// that has not passed the boom's trailing edge: it is within contact_distance of the float's
+/// face x_face (or under the float), or the face has passed x_source_min, the left edge of every
+/// place oil was put (inlet zone, initial slicks): a slick the boom pushes ahead of it without
+/// touching is being held.
+bool boom_meets_oil(double x_face, double x_oil, double contact_distance, double x_source_min);
+
+struct OilAccount {
+  double released = 0;      // oil volume (m^2 per metre) created so far, initial slicks included
+  double not_released = 0;  // still to come from the inlet
+  double contained = 0;     // in front of the boom (the side it moves toward)
+  double escaped = 0;       // behind the boom
+  double escaped_fraction = 0;
+  double mass_error = 0;    // |oil mass now - (initial + created)| / (initial + created)
+};
+
+class OilTracker {
+public:
+  explicit OilTracker(const Simulation& sim);
+  /// Call after every step: records first crossings and classifies them.
+  void update(const Simulation& sim);
+  OilAccount account(const Simulation& sim) const;
+
+  bool active() const { return active_; }
+  double transient_end() const { return t_contact_ < 0 ? -1 : t_contact_ + transient_; }
+  double escaped_after_transient() const { return escaped_late_; }
+  const std::array<double, kFailureModes>& mode_volume() const { return mode_volume_; }
+  double t_contact() const { return t_contact_; }
+  /// Left edge of the places oil is put (inlet zone, initial slicks); +inf without any.
+  double x_source_min() const { return x_source_min_; }
+  double failure_time() const { return failure_time_; }
+  double escaped_early() const { return escaped_early_; }
+  /// Modes that account for at least 10% of the classified escaped oil, largest first.
+  std::vector<std::string> modes() const;
+  bool failed() const { return failure_time_ >= 0; }
+  /// The verdict in words, for the line a finished run prints: "the boom failed at t = 7.10 s
+  /// (drainage); 89.4% of the released oil escaped", "the boom held the oil: …" or "no verdict: …".
+  std::string outcome(const OilAccount& a) const;
+  /// Failure by submergence: the boom's top stayed more than failure.submergence below the
+  /// still waterline for failure.submergence_time (from the time it went under), or the boom
+  /// sank to the flume bottom.
+  bool submerged() const { return submerged_time_ >= 0; }
+  double submerged_time() const { return submerged_time_; }
+  /// The boom's lowest point came within two particle spacings of the flume bottom: the run ends
+  /// (nothing holds a boom up there; it would be pushed through the bottom).
+  bool boom_lost() const { return boom_lost_; }
+
+  /// The account's state, for a checkpoint.
+  void save(ArchiveWriter& w) const;
+  void load(ArchiveReader& r);
+
+private:
+  std::vector<std::uint8_t> crossed;  // by particle id
+  std::array<double, kFailureModes> mode_volume_{};
+  double escaped_late_ = 0, t_contact_ = -1, failure_time_ = -1;
+  double escaped_early_ = 0;  // crossed before the end of the initial transient
+  double submerged_time_ = -1;
+  double under_since_ = -1;  // the boom's top has been below the submergence depth since then
+  bool boom_lost_ = false;
+  bool active_ = false;
+  double transient_ = 2.0;
+  double threshold_ = 0.05;
+  int carrier_ = 0;
+  double initial_oil_mass_ = 0;
+  double x_source_min_ = std::numeric_limits<double>::infinity();
+};
+
+}  // namespace boomsph

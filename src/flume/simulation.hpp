@@ -1,0 +1,73 @@
+#pragma once
+// A case made runnable: the particles of its regions, walls, flume, flap and boom, placed and
+// given their initial density; the core System over them; and the components the case asks for
+// (flap, boom, inlet, absorber). Everything after construction is the System's step.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/archive.hpp"
+#include "core/system.hpp"
+#include "flume/case.hpp"
+
+namespace boomsph {
+
+class Boom;
+class Flap;
+class Inlet;
+
+class Simulation {
+public:
+  /// Build a case's particles and components. Throws CaseError naming the file and key when the
+  /// geometry does not make a runnable system.
+  explicit Simulation(const Case& c);
+
+  /// Advance one time step, no longer than dt_cap (if > 0). Throws InstabilityError when the
+  /// run goes unstable.
+  void step(double dt_cap = 0) { sys_->step(dt_cap); }
+
+  const Case& config() const { return case_; }
+  System& system() { return *sys_; }
+  const System& system() const { return *sys_; }
+  Particles& particles() { return sys_->P; }
+  const Particles& particles() const { return sys_->P; }
+  const CellGrid& grid() const { return sys_->grid; }
+  const NeighbourList& neighbours() const { return sys_->nlist; }
+  const Kernel& kernel() const { return sys_->K; }
+  double time() const { return sys_->t; }
+  long steps() const { return sys_->steps; }
+  double dt() const { return sys_->dt; }
+  double sound_speed() const { return sys_->c0; }
+  /// The still-water level (the flume's depth, or just above the highest fluid particle).
+  double still_level() const { return still_level_; }
+  std::size_t fluid_count() const { return sys_->fluid_count(); }
+  long pairs_last_step() const { return sys_->pairs; }
+  const StepTimes& times() const { return sys_->times; }
+  StepTimes& times() { return sys_->times; }
+  long list_builds() const { return sys_->list_builds; }
+  std::size_t bytes() const { return sys_->bytes(); }
+  /// Oil created so far by the inlet (mass, kg per metre) and what it will create in all.
+  double inlet_mass_released() const;
+  double inlet_mass_planned() const;
+  double initial_phase_mass(int phase) const { return sys_->initial_phase_mass[static_cast<std::size_t>(phase)]; }
+  const std::vector<double>& rho0() const { return sys_->rho0; }
+  const std::vector<double>& mu() const { return sys_->mu; }
+  /// The towed boom and the flap, or nullptr where the case has none.
+  const Boom* boom() const { return boom_; }
+  const Flap* flap() const { return flap_; }
+
+  /// The whole state, components included, for a checkpoint; load continues bit for bit.
+  void save(ArchiveWriter& w) const;
+  /// Throws ArchiveError when the data is short or does not fit the case.
+  void load(ArchiveReader& r);
+
+private:
+  Case case_;
+  std::unique_ptr<System> sys_;
+  double still_level_ = 0;
+  Boom* boom_ = nullptr;
+  Flap* flap_ = nullptr;
+  Inlet* inlet_ = nullptr;
+};
+
+}  // namespace boomsph

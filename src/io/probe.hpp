@@ -1,0 +1,37 @@
+#pragma once
+// SPH interpolation at arbitrary points (Shepard-corrected), used by gauges and
+// `boomsph measure`, and the gauges themselves.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/case_file.hpp"
+#include "core/kernel.hpp"
+
+namespace boomsph {
+
+class Interpolator {
+public:
+  /// x, y, volume of the fluid particles to interpolate from (others are left out).
+  Interpolator(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& volume,
+               const std::vector<std::uint8_t>& use, const Kernel& K);
+  /// sum_b f_b V_b W / sum_b V_b W, or NaN when no particle is within the support.
+  double at(double px, double py, const std::vector<double>& f) const;
+  /// sum_b V_b W (the kernel sum; about 1 inside the fluid, 0.5 at the free surface).
+  double kernel_sum(double px, double py) const;
+  /// Free-surface elevation at x: highest y with kernel sum >= 0.5 (NaN if no fluid there).
+  double elevation(double px) const;
+
+private:
+  template <class F> void near(double px, double py, F&& f) const;
+  const std::vector<double>& x_;
+  const std::vector<double>& y_;
+  const std::vector<double>& v_;
+  Kernel K_;
+  double x0_ = 0, y0_ = 0, cell_ = 1;
+  long nx_ = 1, ny_ = 1;
+  std::vector<std::uint32_t> start_, idx_;
+  double ymax_ = 0;
+};
+
+}  // namespace boomsph

@@ -1,0 +1,692 @@
+// report.html for one run and index.html for the paper's eight runs: plain HTML with inline
+// CSS, no script, nothing fetched from outside the run folder.
+#include "post/report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "io/case_file.hpp"
+#include "core/errors.hpp"
+#include "io/output.hpp"
+#include "post/paper.hpp"
+#include "post/render.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace boomsph {
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  o.reserve(s.size() + 16);
+  for (char ch : s) {
+    switch (ch) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      case '\'': o += "&#39;"; break;
+      default: o += ch;
+    }
+  }
+  return o;
+}
+
+std::string failure_mode_words(const std::vector<std::string>& modes) {
+  std::vector<std::string> w;
+  for (const auto& m : modes) {
+    if (m == "critical_accumulation") w.push_back("critical accumulation");
+    else if (m == "splash_over") w.push_back("splash-over");
+    else {
+      std::string s = m;
+      std::replace(s.begin(), s.end(), '_', ' ');
+      w.push_back(s);
+    }
+  }
+  std::string out;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (i > 0) out += i + 1 == w.size() ? " and " : ", ";
+    out += w[i];
+  }
+  return out;
+}
+
+namespace {
+
+bool is_file(const std::string& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
+// percent-encode a relative path for href/src (keeps '/')
+std::string url_path(const std::string& p) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string o;
+  for (unsigned char ch : p) {
+    if (std::isalnum(ch) || ch == '/' || ch == '-' || ch == '_' || ch == '.' || ch == '~') {
+      o += static_cast<char>(ch);
+    } else {
+      o += '%';
+      o += hex[ch >> 4];
+      o += hex[ch & 15];
+    }
+  }
+  return o;
+}
+
+std::string num(double v, int sig = 6) {
+  if (!std::isfinite(v)) return "—";
+  return fmt::format("{:.{}g}", v, sig);
+}
+
+std::string duration(double s) {
+  if (!std::isfinite(s)) return "—";
+  if (s >= 7200) return fmt::format("{:.0f} s ({:.1f} h)", s, s / 3600);
+  if (s >= 120) return fmt::format("{:.0f} s ({:.1f} min)", s, s / 60);
+  return fmt::format("{:.3g} s", s);
+}
+
+std::string pct(double f) { return std::isfinite(f) ? fmt::format("{:.1f} %", 100.0 * f) : std::string("—"); }
+
+double jnum(const json& j, const char* k, double dflt = std::numeric_limits<double>::quiet_NaN()) {
+  if (!j.is_object() || !j.contains(k) || !j[k].is_number()) return dflt;
+  return j[k].get<double>();
+}
+
+std::vector<std::string> jstrings(const json& j, const char* k) {
+  std::vector<std::string> out;
+  if (!j.is_object() || !j.contains(k)) return out;
+  const json& v = j[k];
+  if (v.is_string()) out.push_back(v.get<std::string>());
+  else if (v.is_array())
+    for (const auto& e : v)
+      if (e.is_string()) out.push_back(e.get<std::string>());
+  return out;
+}
+
+std::string json_value_html(const json& v) {
+  if (v.is_null()) return "—";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
+  if (v.is_number_float()) return num(v.get<double>(), 7);
+  if (v.is_string()) return html_escape(v.get<std::string>());
+  if (v.is_array()) {
+    if (v.empty()) return "(none)";
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i) s += ", ";
+      s += json_value_html(v[i]);
+    }
+    return s;
+  }
+  if (v.is_object()) {
+    std::string s = "<table class=\"inner\">";
+    for (auto it = v.begin(); it != v.end(); ++it)
+      s += fmt::format("<tr><td>{}</td><td>{}</td></tr>", html_escape(it.key()), json_value_html(it.value()));
+    return s + "</table>";
+  }
+  return html_escape(v.dump());
+}
+
+const std::map<std::string, std::string>& summary_labels() {
+  static const std::map<std::string, std::string> m = {
+      {"case", "Case"},
+      {"case_file", "Case file"},
+      {"version", "boomsph version"},
+      {"status", "Status"},
+      {"particles", "Particles (all)"},
+      {"fluid_particles", "Fluid particles"},
+      {"steps", "Time steps"},
+      {"simulated_time", "Simulated time (s)"},
+      {"wall_seconds", "Wall time (s)"},
+      {"particle_steps_per_second", "Fluid particle-steps per second"},
+      {"threads", "Threads"},
+      {"dx", "Particle spacing dx (m)"},
+      {"h", "Smoothing length h (m)"},
+      {"kernel", "Kernel"},
+      {"sound_speed", "Sound speed (m/s)"},
+      {"snapshots", "Snapshots"},
+      {"phase_seconds", "Wall time by phase (s)"},
+      {"oil_released", "Oil released (m² per m)"},
+      {"oil_contained", "Oil contained (m² per m)"},
+      {"oil_escaped", "Oil escaped (m² per m)"},
+      {"oil_escaped_fraction", "Escaped fraction"},
+      {"oil_escaped_after_transient", "Escaped after the transient (m² per m)"},
+      {"oil_mass_error", "Oil mass error (relative)"},
+      {"failed", "Boom failed"},
+      {"failure_mode", "Failure modes"},
+      {"failure_time", "Failure time (s)"},
+      {"transient_end", "End of the initial transient (s)"},
+      {"escaped_volume_by_mode", "Escaped volume by mode (m² per m)"},
+      {"boom_mass", "Boom mass (kg per m)"},
+      {"boom_draft", "Boom draft (m)"},
+      {"boom_x", "Boom x at the end (m)"},
+      {"boom_y", "Boom y at the end (m)"},
+  };
+  return m;
+}
+
+const char* kCss = R"(
+body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;margin:0 auto;max-width:1300px;padding:0 1.2em 2em;color:#222;line-height:1.45}
+h1{margin:.6em 0 .1em}h2{border-bottom:2px solid #ddd;padding-bottom:.15em;margin-top:1.6em}
+.desc{color:#555;margin:.2em 0 1em}
+.verdict{font-size:1.25em;padding:.7em 1em;border-radius:6px;margin:1em 0;border-left:8px solid}
+.verdict.failed{background:#fde8e6;border-color:#b2182b}.verdict.held{background:#e6f3ea;border-color:#1b7837}
+.verdict.none{background:#eef1f5;border-color:#6b7a8f}
+nav a{margin-right:1em}
+table{border-collapse:collapse;margin:.4em 0}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left;vertical-align:top}
+th{background:#f3f3f3}table.inner td{border:none;padding:0 .8em 0 0}
+.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(420px,1fr));gap:1em}
+figure{margin:0}figure img,figure video{width:100%;height:auto;border:1px solid #ddd}
+figcaption{color:#444;font-size:.92em;text-align:center}
+.wide img,.wide video{max-width:100%;height:auto;border:1px solid #ddd}
+pre{background:#f7f7f7;border:1px solid #ddd;padding:.6em;overflow-x:auto;font-size:.88em}
+.swatch{display:inline-block;width:1em;height:1em;border:1px solid #555;vertical-align:-.15em;margin-right:.3em}
+.note{background:#fff8e1;border-left:4px solid #e69f00;padding:.3em .7em;margin:.3em 0}
+footer{margin-top:2em;color:#777;font-size:.85em}
+.pair{display:grid;grid-template-columns:1fr 1fr;gap:1.2em}.panel{border:1px solid #ddd;border-radius:6px;padding:.6em .9em}
+.agree{color:#1b7837;font-weight:bold}.differ{color:#b2182b;font-weight:bold}
+.caption{font-style:italic;color:#444}
+@media (max-width:900px){.pair{grid-template-columns:1fr}}
+)";
+
+std::string page_head(const std::string& title) {
+  return fmt::format(
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      "<title>{}</title>\n<link rel=\"icon\" href=\"data:,\">\n<style>{}</style>\n</head>\n<body>\n",
+      html_escape(title), kCss);
+}
+
+std::string now_text() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
+  return buf;
+}
+
+// an <img> for a run-relative PNG: embedded while the budget lasts, always linked to the file
+std::string picture_html(const std::string& dir, const std::string& rel, const std::string& alt, std::size_t& budget) {
+  std::string src = url_path(rel);
+  const std::string bytes = read_file_or_empty(dir + "/" + rel);
+  const std::size_t enc = (bytes.size() + 2) / 3 * 4;
+  if (!bytes.empty() && enc <= budget) {
+    src = "data:image/png;base64," + base64_encode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
+    budget -= enc;
+  }
+  return fmt::format("<a href=\"{}\"><img src=\"{}\" alt=\"{}\" loading=\"lazy\"></a>", url_path(rel), src,
+                     html_escape(alt));
+}
+
+struct PlotEntry {
+  std::string file, title;
+};
+
+std::vector<PlotEntry> plot_entries(const std::string& dir) {
+  std::vector<PlotEntry> out;
+  const std::string idx = read_file_or_empty(dir + "/plots/index.json");
+  const json j = json::parse(idx, nullptr, false);
+  if (j.is_array()) {
+    for (const auto& e : j)
+      if (e.is_object() && e.contains("file") && e["file"].is_string()) {
+        PlotEntry p{e["file"].get<std::string>(), e.value("title", std::string())};
+        if (p.file.rfind("plots/", 0) != 0) p.file = "plots/" + p.file;
+        if (is_file(dir + "/" + p.file)) out.push_back(p);
+      }
+    return out;
+  }
+  std::error_code ec;
+  if (fs::is_directory(dir + "/plots", ec))
+    for (const auto& e : fs::directory_iterator(dir + "/plots", ec))
+      if (e.path().extension() == ".png") out.push_back({"plots/" + e.path().filename().string(), e.path().stem().string()});
+  std::sort(out.begin(), out.end(), [](const PlotEntry& a, const PlotEntry& b) { return a.file < b.file; });
+  return out;
+}
+
+std::string row(const std::string& k, const std::string& v) {
+  return fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", k, v);
+}
+
+std::string yes_no(bool b) { return b ? "yes" : "no"; }
+
+std::string numbers_text(const std::vector<double>& v) {
+  if (v.empty()) return "(none)";
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+  return s;
+}
+
+std::string parameters_html(const Case& c, const json& summary) {
+  std::string s = "<table>\n";
+  s += row("Name", html_escape(c.name));
+  if (!c.description.empty()) s += row("Description", html_escape(c.description));
+  s += row("Particle spacing dx", num(c.dx) + " m");
+  s += row("Smoothing length h", fmt::format("{} m ({} dx)", num(c.h()), num(c.h_over_dx)));
+  s += row("Kernel", html_escape(kernel_name(c.kernel)));
+  s += row("Gravity", fmt::format("({}, {}) m/s²", num(c.gravity[0]), num(c.gravity[1])));
+  {
+    const double cs = c.sound_speed > 0 ? c.sound_speed : jnum(summary, "sound_speed");
+    s += row("Sound speed", std::isfinite(cs) ? num(cs, 4) + " m/s" + (c.sound_speed > 0 ? "" : " (automatic)") : "automatic");
+  }
+  s += row("End time", num(c.t_end) + " s");
+  s += row("Output interval", num(c.output_interval) + " s");
+  s += row("CFL number", num(c.cfl));
+  s += row("Shepard filter", c.shepard_interval > 0 ? fmt::format("every {} steps", c.shepard_interval) : "off");
+  s += row("Free-surface β", c.free_surface_beta > 0 ? num(c.free_surface_beta) : "off");
+  s += row("Interface C<sub>p</sub>", num(c.interface_cp));
+  s += row("Smagorinsky C<sub>s</sub>", c.smagorinsky_cs > 0 ? num(c.smagorinsky_cs) : "off");
+  s += row("δ-SPH", c.delta_sph > 0 ? num(c.delta_sph) : "off");
+  if (c.flume.enabled)
+    s += row("Flume", fmt::format("{} m long, water {} m deep, walls {} m", num(c.flume.length), num(c.flume.depth),
+                                  num(c.flume.wall_height)));
+  if (c.wavemaker.enabled)
+    s += row("Wave maker", fmt::format("flap, θ(t) = {}° sin(2πt / {} s)", num(c.wavemaker.amplitude_deg),
+                                       num(c.wavemaker.period)));
+  if (c.absorber.enabled)
+    s += row("Porous absorber",
+             fmt::format("x ∈ [{}, {}] m, d = {} m, n<sub>w</sub> = {}", num(c.absorber.x0), num(c.absorber.x1),
+                         num(c.absorber.d), num(c.absorber.n_w)) +
+                 (c.absorber.profile == AbsorberDef::Profile::Ramp
+                      ? fmt::format(", drag ramped as ((x − x0)/(x1 − x0))<sup>{}</sup>", num(c.absorber.ramp_power))
+                      : std::string()) +
+                 (c.absorber.scale != 1.0 ? fmt::format(", drag × {}", num(c.absorber.scale)) : std::string()));
+  if (c.inlet.enabled) {
+    const std::string ph = c.inlet.phase >= 0 && c.inlet.phase < static_cast<int>(c.phases.size())
+                               ? c.phases[static_cast<std::size_t>(c.inlet.phase)].name
+                               : std::to_string(c.inlet.phase);
+    s += row("Oil inlet", fmt::format("{}, {} m wide at x = {} m, {} m/s downward for {} s", html_escape(ph),
+                                      num(c.inlet.width), num(c.inlet.x_center), num(c.inlet.speed),
+                                      num(c.inlet.duration)));
+  }
+  if (!c.slicks.empty()) s += row("Initial slicks", std::to_string(c.slicks.size()));
+  if (c.boom.enabled) {
+    const auto& b = c.boom;
+    s += row("Boom", fmt::format("towed at {} m/s (ramp {} s) from x = {} m to x = {} m", num(b.speed), num(b.ramp),
+                                 num(b.x0), num(b.x_end)));
+    s += row("Boom shape", b.shapes.empty()
+                               ? fmt::format("float {} m × {} m, skirt {} m at {}° to the vertical", num(b.float_width),
+                                             num(b.float_height), num(b.skirt_length), num(b.skirt_angle_deg))
+                               : fmt::format("{} custom polygons", b.shapes.size()));
+    s += row("Boom motion", fmt::format("heave {}, rotation {}", b.free_heave ? "free" : "fixed",
+                                        b.free_rotation ? "free" : "fixed"));
+    s += row("Failure threshold", fmt::format("{} % escaped after the transient", num(100 * c.failure.threshold)));
+  }
+  s += row("Pictures at", numbers_text(c.picture_times) + (c.picture_every > 0 ? fmt::format("; every {} outputs", c.picture_every) : ""));
+  s += row("Animation", yes_no(c.animation));
+  if (c.zoom.size() == 4)
+    s += row("Zoom window", fmt::format("x ∈ [{}, {}] m, y ∈ [{}, {}] m", num(c.zoom[0]), num(c.zoom[1]), num(c.zoom[2]),
+                                        num(c.zoom[3])));
+  s += "</table>\n";
+  // phases
+  std::vector<std::string> names;
+  for (const auto& p : c.phases) names.push_back(p.name);
+  s += "<table>\n<tr><th>Phase</th><th>Role</th><th>ρ<sub>0</sub> (kg/m³)</th><th>ν (m²/s)</th></tr>\n";
+  for (std::size_t p = 0; p < c.phases.size(); ++p) {
+    const Rgb col = phase_colour(names, static_cast<int>(p), c.carrier_phase());
+    s += fmt::format("<tr><td><span class=\"swatch\" style=\"background:rgb({},{},{})\"></span>{}</td><td>{}</td><td>{}</td>"
+                     "<td>{}</td></tr>\n",
+                     col.r, col.g, col.b, html_escape(c.phases[p].name),
+                     c.phases[p].role == PhaseRole::Carrier ? "carrier" : "oil", num(c.phases[p].rho0), num(c.phases[p].nu));
+  }
+  s += "</table>\n";
+  return s;
+}
+
+}  // namespace
+
+std::string failure_verdict(const std::string& summary_text, double threshold) {
+  const json j = json::parse(summary_text, nullptr, false);
+  if (!j.is_object() || !j.contains("failed") || !j["failed"].is_boolean()) return "";
+  const bool failed = j["failed"].get<bool>();
+  const double ef = jnum(j, "oil_escaped_fraction");
+  const double released = jnum(j, "oil_released");
+  const double ft = jnum(j, "failure_time");
+  const auto modes = jstrings(j, "failure_mode");
+  std::string v;
+  if (failed) {
+    v = "The boom failed";
+    if (std::isfinite(ft)) v += fmt::format(" at t = {:.1f} s", ft);
+    if (!modes.empty()) v += " by " + failure_mode_words(modes);
+    v += std::isfinite(ef) ? fmt::format("; {:.1f} % of the released oil escaped.", 100 * ef) : std::string(".");
+  } else if (std::isfinite(released) && released <= 0) {
+    v = "No oil was released, so the boom had nothing to contain.";
+  } else if (!std::isfinite(ef) || ef < threshold) {
+    v = fmt::format("The boom held: {:.1f} % escaped, below the {:g} % threshold.", std::isfinite(ef) ? 100 * ef : 0.0,
+                    100 * threshold);
+  } else {
+    const double late = jnum(j, "oil_escaped_after_transient");
+    const double te = jnum(j, "transient_end");
+    v = "The boom held: ";
+    if (std::isfinite(late) && std::isfinite(released) && released > 0)
+      v += fmt::format("{:.1f} % escaped after the initial transient, below the {:g} % threshold", 100 * late / released,
+                       100 * threshold);
+    else
+      v += fmt::format("the oil escaped after the initial transient stayed below the {:g} % threshold", 100 * threshold);
+    v += fmt::format(" ({:.1f} % escaped in all, most of it during the transient", 100 * ef);
+    if (std::isfinite(te)) v += fmt::format(" before t = {:.1f} s", te);
+    v += ").";
+  }
+  const std::string status = j.value("status", std::string("finished"));
+  if (status != "finished")
+    v += fmt::format(" The run is {} (t = {} s), so this may change.", status, num(jnum(j, "simulated_time"), 4));
+  return v;
+}
+
+std::string run_verdict(const std::string& dir) {
+  const std::string s = read_file_or_empty(dir + "/summary.json");
+  if (s.empty()) return "";
+  double thr = 0.05;
+  try {
+    std::vector<std::string> sets;
+    const json rj = json::parse(read_file_or_empty(dir + "/run.json"), nullptr, false);
+    if (rj.is_object()) sets = rj.value("overrides", std::vector<std::string>{});
+    thr = load_case(dir + "/case.toml", sets).failure.threshold;
+  } catch (const std::exception&) {
+    // keep the default threshold
+  }
+  return failure_verdict(s, thr);
+}
+
+void write_run_report(const std::string& dir, const std::vector<std::string>& extra_notes) {
+  const std::string summary_text = read_file_or_empty(dir + "/summary.json");
+  const json summary = json::parse(summary_text, nullptr, false);
+  const json rj = json::parse(read_file_or_empty(dir + "/run.json"), nullptr, false);
+  std::vector<std::string> overrides;
+  if (rj.is_object() && rj.contains("overrides") && rj["overrides"].is_array())
+    for (const auto& o : rj["overrides"])
+      if (o.is_string()) overrides.push_back(o.get<std::string>());
+  std::vector<std::string> notes;
+  {
+    const json nj = json::parse(read_file_or_empty(dir + "/pictures/notes.json"), nullptr, false);
+    if (nj.is_array())
+      for (const auto& n : nj)
+        if (n.is_string()) notes.push_back(n.get<std::string>());
+    for (const auto& n : extra_notes)
+      if (std::find(notes.begin(), notes.end(), n) == notes.end()) notes.push_back(n);
+  }
+  const std::string case_text = read_file_or_empty(dir + "/case.toml");
+  Case c;
+  bool have_case = false;
+  try {
+    if (!case_text.empty()) {
+      c = load_case(dir + "/case.toml", overrides);
+      if (rj.is_object()) c.name = rj.value("case_name", c.name);
+      have_case = true;
+    }
+  } catch (const std::exception& e) {
+    notes.push_back(std::string("The case could not be read back: ") + e.what());
+  }
+  std::string name = have_case ? c.name : std::string();
+  if (name.empty() && summary.is_object()) name = summary.value("case", std::string());
+  if (name.empty()) name = fs::path(dir).filename().string();
+  const double threshold = have_case ? c.failure.threshold : 0.05;
+
+  std::string h = page_head("boomsph report: " + name);
+  h += fmt::format("<header><h1>{}</h1>\n", html_escape(name));
+  if (have_case && !c.description.empty()) h += fmt::format("<p class=\"desc\">{}</p>\n", html_escape(c.description));
+  h += "</header>\n";
+
+  // verdict
+  const std::string verdict = failure_verdict(summary_text, threshold);
+  if (!summary.is_object()) {
+    h += "<section class=\"verdict none\">This run has no summary.json yet: it has not finished.</section>\n";
+  } else if (verdict.empty()) {
+    h += fmt::format("<section class=\"verdict none\">This case has no boom, so there is no failure verdict. "
+                     "It ran to t = {} s in {} s of wall time.</section>\n",
+                     num(jnum(summary, "simulated_time"), 4), num(jnum(summary, "wall_seconds"), 3));
+  } else {
+    const bool failed = summary.value("failed", false);
+    h += fmt::format("<section class=\"verdict {}\">{}</section>\n", failed ? "failed" : "held", html_escape(verdict));
+  }
+
+  const auto pics_all = read_picture_index(dir);
+  std::vector<PictureRecord> pics;
+  for (const auto& p : pics_all)
+    if (is_file(dir + "/" + p.file)) pics.push_back(p);
+  const auto plots = plot_entries(dir);
+  std::string anim;
+  if (is_file(dir + "/animation.mp4")) anim = "animation.mp4";
+  else if (is_file(dir + "/animation.png")) anim = "animation.png";
+
+  h += "<nav><a href=\"#summary\">Summary</a><a href=\"#pictures\">Pictures</a><a href=\"#animation\">Animation</a>"
+       "<a href=\"#plots\">Plots</a><a href=\"#parameters\">Parameters</a><a href=\"#files\">Files</a></nav>\n";
+
+  // summary
+  h += "<h2 id=\"summary\">Summary</h2>\n";
+  if (summary.is_object()) {
+    h += "<table>\n";
+    const auto& labels = summary_labels();
+    std::vector<std::string> keys;
+    for (const auto& [k, l] : labels)
+      if (summary.contains(k)) keys.push_back(k);
+    // the table in a fixed, readable order, then any other keys
+    static const char* order[] = {"status", "particles", "fluid_particles", "steps", "simulated_time", "wall_seconds",
+                                  "particle_steps_per_second", "threads", "oil_released", "oil_contained",
+                                  "oil_escaped", "oil_escaped_fraction", "oil_escaped_after_transient", "failed",
+                                  "failure_mode", "failure_time", "transient_end", "escaped_volume_by_mode",
+                                  "oil_mass_error", "boom_mass", "boom_draft", "boom_x", "boom_y", "dx", "h", "kernel",
+                                  "sound_speed", "snapshots", "phase_seconds", "case", "case_file", "version"};
+    std::vector<std::string> shown;
+    auto show = [&](const std::string& k) {
+      if (!summary.contains(k) || std::find(shown.begin(), shown.end(), k) != shown.end()) return;
+      shown.push_back(k);
+      const auto it = labels.find(k);
+      std::string val = json_value_html(summary[k]);
+      if (k == "oil_escaped_fraction" && summary[k].is_number()) val = pct(summary[k].get<double>());
+      if (k == "failure_mode") {
+        const auto m = jstrings(summary, "failure_mode");
+        val = m.empty() ? "(none)" : html_escape(failure_mode_words(m));
+      }
+      h += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", it != labels.end() ? it->second : html_escape(k), val);
+    };
+    for (const char* k : order) show(k);
+    for (auto it = summary.begin(); it != summary.end(); ++it) show(it.key());
+    h += "</table>\n";
+  } else {
+    h += "<p>summary.json is missing or unreadable.</p>\n";
+  }
+
+  // pictures
+  std::size_t budget = 12u << 20;  // base64 bytes embedded in all
+  h += "<h2 id=\"pictures\">Pictures</h2>\n";
+  if (pics.empty()) {
+    h += "<p>No pictures were drawn (set <code>output.pictures</code> or <code>output.picture_every</code>).</p>\n";
+  } else {
+    h += "<div class=\"grid\">\n";
+    for (const auto& p : pics) {
+      const std::string cap = fmt::format("t = {} s{}", num(p.time, 5), p.zoom ? " (zoom)" : "");
+      h += "<figure>" + picture_html(dir, p.file, name + ", " + cap, budget) +
+           fmt::format("<figcaption>{}</figcaption></figure>\n", html_escape(cap));
+    }
+    h += "</div>\n";
+  }
+
+  // animation
+  h += "<h2 id=\"animation\">Animation</h2>\n";
+  if (anim == "animation.mp4")
+    h += "<div class=\"wide\"><video controls loop muted preload=\"metadata\" src=\"animation.mp4\"></video></div>\n"
+         "<p><a href=\"animation.mp4\">animation.mp4</a></p>\n";
+  else if (anim == "animation.png")
+    h += "<div class=\"wide\"><img src=\"animation.png\" alt=\"animation of the run\"></div>\n"
+         "<p><a href=\"animation.png\">animation.png</a> (animated PNG)</p>\n";
+  else if (have_case && c.animation)
+    h += "<p>The animation could not be made; see the notes below.</p>\n";
+  else
+    h += "<p>No animation was asked for (set <code>output.animation = true</code>).</p>\n";
+
+  // plots
+  h += "<h2 id=\"plots\">Plots</h2>\n";
+  if (plots.empty()) {
+    h += "<p>No plots; see the notes below.</p>\n";
+  } else {
+    h += "<div class=\"grid\">\n";
+    for (const auto& p : plots)
+      h += "<figure>" + picture_html(dir, p.file, p.title, budget) +
+           fmt::format("<figcaption>{}</figcaption></figure>\n", html_escape(p.title));
+    h += "</div>\n";
+  }
+
+  // parameters
+  h += "<h2 id=\"parameters\">Parameters</h2>\n";
+  if (have_case) h += parameters_html(c, summary);
+  h += "<h3>Overrides (<code>--set</code>)</h3>\n";
+  if (overrides.empty()) {
+    h += "<p>(none)</p>\n";
+  } else {
+    h += "<ul>\n";
+    for (const auto& o : overrides) h += fmt::format("<li><code>{}</code></li>\n", html_escape(o));
+    h += "</ul>\n";
+  }
+  if (!case_text.empty())
+    h += fmt::format("<details><summary>The case file (case.toml)</summary><pre>{}</pre></details>\n",
+                     html_escape(case_text));
+
+  if (!notes.empty()) {
+    h += "<h2 id=\"notes\">Notes</h2>\n";
+    for (const auto& n : notes) h += fmt::format("<p class=\"note\">{}</p>\n", html_escape(n));
+  }
+
+  // files
+  h += "<h2 id=\"files\">Files</h2>\n<ul>\n";
+  for (const char* f : {"case.toml", "run.json", "summary.json", "timeseries.csv", "snapshots.pvd", "animation.mp4",
+                        "animation.png"})
+    if (is_file(dir + "/" + std::string(f))) h += fmt::format("<li><a href=\"{}\">{}</a></li>\n", url_path(f), f);
+  h += "</ul>\n";
+  h += fmt::format("<footer>Written by boomsph {} on {}.</footer>\n</body>\n</html>\n",
+                   html_escape(summary.is_object() ? summary.value("version", std::string()) : std::string()), now_text());
+  write_file_atomic(dir + "/report.html", h);
+}
+
+// ---------------------------------------------------------------------------------------
+// The paper's eight runs
+namespace {
+
+std::string figure_key(std::string f) {
+  std::string o;
+  for (char ch : f)
+    if (std::isdigit(static_cast<unsigned char>(ch))) o += ch;
+  return o.empty() ? f : o;
+}
+
+std::string panel_html(const std::string& dir, const PaperRunInfo& r) {
+  const std::string run = r.run_dir.empty() ? r.name : r.run_dir;
+  const std::string report = run + "/report.html";
+  const bool have_report = is_file(dir + "/" + report);
+  std::string s = "<div class=\"panel\">\n";
+  std::string side = r.side;
+  if (!side.empty()) side[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(side[0])));
+  s += fmt::format("<h3>{}{}{}</h3>\n", html_escape(side), side.empty() ? "" : ": ", html_escape(r.name));
+  if (!r.caption.empty()) s += fmt::format("<p class=\"caption\">{}</p>\n", html_escape(r.caption));
+  // one picture: the last full view the run drew
+  const auto pics = read_picture_index(dir + "/" + run);
+  const PictureRecord* pick = nullptr;
+  for (const auto& p : pics)
+    if (is_file(dir + "/" + run + "/" + p.file) && (!pick || !p.zoom)) pick = &p;
+  if (pick) {
+    const std::string src = url_path(run + "/" + pick->file);
+    const std::string img = fmt::format("<img src=\"{}\" alt=\"{} at t = {} s\" loading=\"lazy\">", src,
+                                        html_escape(r.name), num(pick->time, 4));
+    s += fmt::format("<figure>{}<figcaption>t = {} s</figcaption></figure>\n",
+                     have_report ? fmt::format("<a href=\"{}\">{}</a>", url_path(report), img) : img, num(pick->time, 4));
+  } else {
+    s += "<p>(no picture)</p>\n";
+  }
+  const bool pf = r.paper_failed;
+  s += "<table>\n";
+  s += row("Paper", html_escape(r.paper_outcome));
+  s += row("Ours", html_escape(r.our_outcome));
+  s += row("Escaped", pct(r.escaped_fraction));
+  s += row("Failed", r.failed ? "yes" : "no");
+  s += row("Modes", r.modes.empty() ? "(none)" : html_escape(failure_mode_words(r.modes)));
+  s += row("Wall time", duration(r.wall_seconds));
+  s += row("Agreement", pf == r.failed ? "<span class=\"agree\">agrees with the paper</span>"
+                                       : "<span class=\"differ\">differs from the paper</span>");
+  s += "</table>\n";
+  s += have_report ? fmt::format("<p><a href=\"{}\">Full report of {}</a></p>\n", url_path(report), html_escape(r.name))
+                   : "<p>(no report.html for this run)</p>\n";
+  s += "</div>\n";
+  return s;
+}
+
+}  // namespace
+
+void write_paper_index(const std::string& dir, const std::vector<PaperRunInfo>& runs) {
+  std::string h = page_head("boomsph: the paper's eight runs");
+  h += "<header><h1>The paper's eight runs</h1>\n"
+       "<p class=\"desc\">Yang &amp; Liu, “Numerical modeling of oil spill containment by boom using SPH”, "
+       "Sci China Phys Mech Astron 56:315 (2013), Figures 4–7, run again by boomsph. "
+       "Each figure has the paper's caption; each run the paper's outcome beside ours.</p></header>\n";
+
+  // the overview table
+  h += "<h2>Outcomes</h2>\n<table>\n<tr><th>Figure</th><th>Run</th><th>Paper</th><th>Ours</th><th>Escaped</th>"
+       "<th>Modes</th><th>Wall time</th><th></th></tr>\n";
+  std::vector<const PaperRunInfo*> sorted;
+  for (const auto& r : runs) sorted.push_back(&r);
+  std::stable_sort(sorted.begin(), sorted.end(), [](const PaperRunInfo* a, const PaperRunInfo* b) {
+    const std::string fa = figure_key(a->figure), fb = figure_key(b->figure);
+    if (fa != fb) return fa < fb;
+    return a->side < b->side;  // "left" before "right"
+  });
+  for (const auto* r : sorted) {
+    const bool agree = r->paper_failed == r->failed;
+    const std::string run = r->run_dir.empty() ? r->name : r->run_dir;
+    const std::string report = run + "/report.html";
+    const std::string name = is_file(dir + "/" + report)
+                                 ? fmt::format("<a href=\"{}\">{}</a>", url_path(report), html_escape(r->name))
+                                 : html_escape(r->name);
+    h += fmt::format("<tr><td>{} {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                     html_escape(figure_key(r->figure)), html_escape(r->side), name, html_escape(r->paper_outcome),
+                     html_escape(r->our_outcome), pct(r->escaped_fraction),
+                     r->modes.empty() ? "—" : html_escape(failure_mode_words(r->modes)), duration(r->wall_seconds),
+                     agree ? "<span class=\"agree\">agrees</span>" : "<span class=\"differ\">differs</span>");
+  }
+  h += "</table>\n";
+
+  // the figures, left and right
+  std::vector<std::string> figs;
+  for (const auto* r : sorted) {
+    const std::string f = figure_key(r->figure);
+    if (std::find(figs.begin(), figs.end(), f) == figs.end()) figs.push_back(f);
+  }
+  for (const auto& f : figs) {
+    const std::string cap = paper_figure_caption(f);
+    h += fmt::format("<h2 id=\"figure-{}\">{}</h2>\n", html_escape(f),
+                     !cap.empty() ? "Figure " + html_escape(f) : html_escape(f.empty() ? "Other runs" : f));
+    if (!cap.empty()) h += fmt::format("<p class=\"caption\">Paper: {}</p>\n", html_escape(cap));
+    const PaperRunInfo *left = nullptr, *right = nullptr;
+    std::vector<const PaperRunInfo*> other;
+    for (const auto* r : sorted) {
+      if (figure_key(r->figure) != f) continue;
+      std::string side = r->side;
+      for (char& ch : side) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      if (side == "left" && !left) left = r;
+      else if (side == "right" && !right) right = r;
+      else other.push_back(r);
+    }
+    h += "<div class=\"pair\">\n";
+    h += left ? panel_html(dir, *left) : "<div class=\"panel\"><p>(left: not run)</p></div>\n";
+    h += right ? panel_html(dir, *right) : "<div class=\"panel\"><p>(right: not run)</p></div>\n";
+    h += "</div>\n";
+    if (!other.empty()) {
+      h += "<div class=\"pair\">\n";
+      for (const auto* r : other) h += panel_html(dir, *r);
+      h += "</div>\n";
+    }
+  }
+  h += fmt::format("<footer>Written by boomsph on {}.</footer>\n</body>\n</html>\n", now_text());
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  write_file_atomic(dir + "/index.html", h);
+}
+
+}  // namespace boomsph
