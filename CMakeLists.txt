@@ -15,6 +15,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(OpenMP REQUIRED)
+find_package(hwy REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -31,8 +32,8 @@ if(BOOMSPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The layers, each a library (docs/architecture.md): core (the SPH solver; OpenMP and nothing
-# else), flume (walls, flap, boom, inlet, absorber, oil accounting), io (case files, snapshots,
+# The layers, each a library (docs/architecture.md): core (the SPH solver; OpenMP and Highway,
+# no I/O library), flume (walls, flap, boom, inlet, absorber, oil accounting), io (case files, snapshots,
 # checkpoints), post (pictures, reports, sweeps), and the command in app/. Headers sit beside
 # their sources and are included as "layer/name.hpp".
 function(boomsph_layer name)
@@ -43,7 +44,8 @@ function(boomsph_layer name)
 endfunction()
 
 boomsph_layer(core)
-target_link_libraries(boomsph_core PUBLIC OpenMP::OpenMP_CXX)
+# Google Highway: the pair geometry is compiled for several instruction sets, chosen at run time
+target_link_libraries(boomsph_core PUBLIC OpenMP::OpenMP_CXX PRIVATE hwy::hwy)
 
 boomsph_layer(flume)
 target_link_libraries(boomsph_flume PUBLIC boomsph_core PRIVATE fmt::fmt)

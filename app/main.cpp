@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -21,6 +22,20 @@
 
 namespace fs = std::filesystem;
 using namespace boomsph;
+
+// OpenMP's idle threads spin before they sleep (GNU libgomp: 300 000 turns by default). On a
+// machine whose cores are busy with other work (another run, a sweep's other jobs) that spinning
+// takes the core from the thread that has work, and a 2-thread run became several times slower
+// than a 1-thread one. libgomp reads its settings when it is loaded, before main: this function,
+// in the executable's pre-initialisation array, runs before that and asks for a short spin
+// (about 10 microseconds) unless the user has chosen a wait policy.
+extern "C" {
+static void boomsph_wait_policy(int, char**, char**) {
+  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) setenv("GOMP_SPINCOUNT", "10000", 0);
+}
+__attribute__((section(".preinit_array"), used)) static void (*const boomsph_preinit)(int, char**, char**) =
+    boomsph_wait_policy;
+}
 
 namespace {
 

@@ -191,12 +191,17 @@ int cmd_bench(const std::string& case_path, const std::vector<std::string>& sets
     j["array_bytes_per_particle"] = static_cast<double>(sim.bytes()) / static_cast<double>(sim.particles().size());
     j["simulated_time"] = sim.time();
     j["list_builds"] = sim.list_builds() - builds0;  // neighbour-list rebuilds in the timed steps
+    j["threads_at_end"] = sim.system().threads.threads();  // fewer than "threads" when cores were busy
     j["version"] = version();
     const std::string path = out.empty() ? std::string("bench.json") : out;
     write_file_atomic(path, j.dump(2) + "\n");
     fmt::print("{}: {} particles ({} fluid), {} steps on {} threads in {:.3f} s: {:.4g} fluid-particle-steps/s, "
                "{:.4g} pairs/s, peak {:.0f} bytes/particle -> {}\n",
-               c.name, sim.particles().size(), sim.fluid_count(), steps, j["threads"].get<int>(), wall,
+               c.name, sim.particles().size(), sim.fluid_count(), steps,
+               sim.system().threads.threads() == j["threads"].get<int>()
+                   ? fmt::format("{}", j["threads"].get<int>())
+                   : fmt::format("{} (at the end {}: the cores were busy)", j["threads"].get<int>(), sim.system().threads.threads()),
+               wall,
                j["fluid_particle_steps_per_second"].get<double>(), pairs / wall, j["peak_bytes_per_particle"].get<double>(),
                path);
     return 0;

@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages boomsph needs to build, test and draw. Idempotent.
 set -euo pipefail
 PKGS=(cmake g++ make libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-      libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev libopenmpi-dev openmpi-bin
+      libgtest-dev libgmock-dev libbenchmark-dev libhwy-dev libcairo2-dev libopenmpi-dev openmpi-bin
       python3-vtk9 python3-numpy python3-matplotlib)
 # --with-browser: also Chromium (report screenshots in the tests) and ffmpeg (MP4 animations)
 if [ "${1:-}" = "--with-browser" ]; then PKGS+=(chromium ffmpeg); fi

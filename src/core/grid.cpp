@@ -30,6 +30,18 @@ void CellGrid::init(double xmin_, double ymin_, double xmax_, double ymax_, doub
   }
   ncy = std::max(1, static_cast<int>(ny));
   cell_start.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
+  // Strips of about ncx / 48 columns (at least four, so that a strip's neighbours are mostly its own
+  // and stay in cache): enough strips for the threads of one
+  // machine to share a round, and a fixed partition, so the sums are the same on any thread
+  // count. When periodic, the strip after the last is the first: their number must be 1, 2 or a
+  // multiple of 3 for the three rounds to stay apart.
+  const int width = std::max(4, ncx / 48);
+  int n = std::max(1, ncx / width);
+  if (periodic && n >= 3) n -= n % 3;
+  strip_column.resize(static_cast<std::size_t>(n) + 1);
+  for (int s = 0; s <= n; ++s)
+    strip_column[static_cast<std::size_t>(s)] =
+        static_cast<int>(static_cast<long long>(ncx) * s / n);  // columns as evenly as they go
 }
 
 long CellGrid::cell_index(double x, double y) const {
@@ -38,7 +50,7 @@ long CellGrid::cell_index(double x, double y) const {
   int cy = static_cast<int>((y - ymin) / cell);
   cx = std::min(cx, ncx - 1);
   cy = std::min(cy, ncy - 1);
-  return static_cast<long>(cy) * ncx + cx;
+  return static_cast<long>(cx) * ncy + cy;
 }
 
 bool CellGrid::index_sorted(const std::vector<double>& x, const std::vector<double>& y) {

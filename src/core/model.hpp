@@ -46,6 +46,12 @@ struct Model {
   // pressure term of the momentum equation: eq. (13)'s (p_a/rho_a^2 + p_b/rho_b^2) m_b, or
   // Colagrossi & Landrini's (p_a + p_b)/(rho_a rho_b) m_b, consistent across a density jump
   enum class PressureForm { Paper, Colagrossi } pressure_form = PressureForm::Paper;
+  // viscosity of a pair of two phases in (14): mu_a + mu_b as printed ("sum"), or twice their
+  // harmonic mean ("harmonic"); same-phase pairs are the same either way
+  enum class InterfaceViscosity { Sum, Harmonic } interface_viscosity = InterfaceViscosity::Sum;
+  // the interface term of (13)/(16): (1 + C_ab) on the whole pressure ("paper"), or C_ab on the
+  // pressure difference of the pair ("difference"), independent of the pressure level
+  enum class InterfaceTerm { Paper, Difference } interface_term = InterfaceTerm::Paper;
   bool hydrostatic_init = true;
   bool kernel_correction = true;   // corrected kernel gradient in the pressure term (Bonet & Lok)
   Vec2 body_force{0.0, 0.0};       // extra uniform acceleration (Poiseuille driving force)

@@ -23,16 +23,32 @@ void NeighbourList::build(const CellGrid& g, const Particles& P, const double* X
       const std::size_t a1 = std::min(n, (k + 1) * kBlock);
       for (std::size_t a = k * kBlock; a < a1; ++a) {
         start_[a] = static_cast<std::uint32_t>(buf.size());
-        const bool fluid = KIND[a] == kFluid;
+        if (KIND[a] != kFluid) {
+          mid_[a] = start_[a];
+          continue;
+        }
         const double xa = X[a], ya = Y[a];
         solids.clear();
-        for_each_candidate(g, g.cell_of[a], [&](std::uint32_t b) {
-          if (b == a) return;
-          const double rx = g.dx_image(xa - X[b]), ry = ya - Y[b];
-          if (rx * rx + ry * ry >= r2max) return;
-          if (KIND[b] == kFluid) buf.push_back(b);
-          else if (fluid) solids.push_back(b);
-        });
+        const std::uint32_t c = g.cell_of[a];
+        const int cx = g.column_of_cell(c), cy = g.row_of_cell(c);
+        const std::uint32_t y0 = static_cast<std::uint32_t>(cy > 0 ? cy - 1 : 0);
+        const std::uint32_t y1 = static_cast<std::uint32_t>(cy < g.ncy - 1 ? cy + 1 : g.ncy - 1);
+        const auto ncy = static_cast<std::uint32_t>(g.ncy);
+        // rows y0..y1 of column x: fluid neighbours when `forward` says so, solid ones always
+        auto scan = [&](int x, auto forward) {
+          const std::uint32_t base = static_cast<std::uint32_t>(x) * ncy;
+          for (std::uint32_t b = g.cell_start[base + y0]; b < g.cell_start[base + y1 + 1]; ++b) {
+            if (b == a) continue;
+            const double rx = g.dx_image(xa - X[b]), ry = ya - Y[b];
+            if (rx * rx + ry * ry >= r2max) continue;
+            if (KIND[b] != kFluid) solids.push_back(b);
+            else if (forward(b)) buf.push_back(b);
+          }
+        };
+        const int prev = cx > 0 ? cx - 1 : g.periodic_x ? g.ncx - 1 : -1, next = g.next_column(cx);
+        scan(cx, [&](std::uint32_t b) { return b > a; });  // in its own column, the later particles
+        if (next >= 0 && next != cx) scan(next, [](std::uint32_t) { return true; });  // the next column
+        if (prev >= 0 && prev != cx && prev != next) scan(prev, [](std::uint32_t) { return false; });  // its solids
         mid_[a] = static_cast<std::uint32_t>(buf.size());
         buf.insert(buf.end(), solids.begin(), solids.end());
       }

@@ -1,9 +1,10 @@
 #pragma once
-// Verlet neighbour list built from the cell grid once per step. For a fluid particle the list
-// holds its fluid neighbours first, then its wall and body neighbours; for a solid particle
-// only its fluid neighbours. The particle itself is not listed. Radius: the cell size, i.e.
-// the kernel support plus a skin for the motion of half a step, so that one list serves the
-// density pass (at the half step) and the force pass (at the end of the step).
+// Verlet neighbour list of half pairs, built from the cell grid and kept while no particle has
+// moved more than half the skin. Each fluid-fluid pair is listed once, with the particle it is
+// listed under: the one in the lower column, in one column the lower index (grid.hpp); a pass
+// computes the pair once and applies it to both. Then, for each fluid particle, all its wall
+// and body neighbours (a fluid-solid pair is listed once, under the fluid particle). A solid
+// particle's list is empty. Radius: the cell size, i.e. the kernel support plus a skin.
 //
 // The list is kept per block of particles: each block is filled by one thread, in particle
 // order, so its content does not depend on the number of threads.
@@ -24,7 +25,8 @@ public:
   void build(const CellGrid& g, const Particles& P, const double* x, const double* y, double radius);
   std::size_t size() const { return start_.size(); }
 
-  /// Neighbours of particle a: fluid ones in [begin(a), split(a)), solid ones in [split(a), end(a)).
+  /// Neighbours of fluid particle a: its half of the fluid pairs in [begin(a), split(a)), all its
+  /// solid neighbours in [split(a), end(a)).
   const std::uint32_t* begin(std::size_t a) const { return blocks_[a / kBlock].data() + start_[a]; }
   const std::uint32_t* split(std::size_t a) const { return blocks_[a / kBlock].data() + mid_[a]; }
   const std::uint32_t* end(std::size_t a) const {

@@ -15,6 +15,7 @@
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "core/pair_passes.hpp"
 #include "core/rigid_body.hpp"
 #include "core/system.hpp"
 #include "core/terms.hpp"
@@ -84,551 +85,56 @@ void update_neighbours(System& S, double hdt) {
   }
 }
 
-// Call f with std::integral_constant<KernelType, t>: one instantiation of a pass per kernel.
-template <class F>
-static auto with_kernel(KernelType t, F&& f) {
-  switch (t) {
-    case KernelType::CubicSpline: return f(std::integral_constant<KernelType, KernelType::CubicSpline>{});
-    case KernelType::Wendland: return f(std::integral_constant<KernelType, KernelType::Wendland>{});
-    case KernelType::NewCubic: break;
-  }
-  return f(std::integral_constant<KernelType, KernelType::NewCubic>{});
-}
-
-struct PassData {
-  const Model& cs;
-  const CellGrid& grid;
-  const NeighbourList& nl;
-  Particles& P;
-  const std::vector<double>& mu;
-  const std::vector<double>& nu;
-  const Scratch& s;
-  double c0, h;
-};
-
-// Pass 1: continuity (12) with delta-SPH, kernel sum (19), correction matrix, velocity gradient for (8).
-// The inner loops run over the neighbour list in its order, so the summation order is fixed
-// by the list, not by the thread count.
-template <KernelType KT, bool KGC, bool SPS, bool WS>
-static long density_pass(const PassData& d, std::vector<double>& gxx, std::vector<double>& gxy,
-                         std::vector<double>& gyx, std::vector<double>& gyy) {
-  const Kernel Kc(KT, d.h);
-  const CellGrid& grid = d.grid;
-  const NeighbourList& nl = d.nl;
-  Particles& P = d.P;
-  const std::size_t n = P.size();
-  const double sup2 = Kc.support() * Kc.support();
-  const double h = d.h, eta = 0.01 * h * h;
-  const double dcoef = 2.0 * d.cs.delta_sph * h * d.c0;
-  const bool diffusion = dcoef != 0.0;  // without delta-SPH (the paper's cases) its division is skipped
-  const double w0 = Kc.W(0.0);
-  const double* X = P.x.data();
-  const double* Y = P.y.data();
-  const double* VX = P.vx.data();
-  const double* VY = P.vy.data();
-  const double* RHO = P.rho.data();
-  const double* M = P.mass.data();
-  const double* VOL = d.s.vol.data();
-  const std::uint8_t* KIND = P.kind.data();
-  const std::int16_t* PH = P.phase.data();
-  long pairs = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
-  for (std::size_t a = 0; a < n; ++a) {
-    if (KIND[a] != kFluid) {
-      P.drho[a] = 0;
-      continue;
-    }
-    const double xa = X[a], ya = Y[a], vxa = VX[a], vya = VY[a], rhoa = RHO[a];
-    const int pha = PH[a];
-    double drho_same = 0, drho_other = 0, diff = 0, ws = 0;
-    double dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
-    double mxx = 0, mxy = 0, myy = 0;
-    long cnt = 0;
-    const std::uint32_t* const jb = nl.begin(a);
-    const long nf = nl.split(a) - jb, nall = nl.end(a) - jb;
-    // what every neighbour, fluid or solid, adds to the correction matrix and the velocity gradient
-    auto moments = [&](double Vb, double rx, double ry, double gx, double gy, double uabx, double uaby) {
-      if constexpr (KGC) {
-        mxx -= Vb * rx * gx;
-        mxy -= Vb * rx * gy;
-        myy -= Vb * ry * gy;
-      }
-      if constexpr (SPS) {
-        dudx -= Vb * uabx * gx;
-        dudy -= Vb * uabx * gy;
-        dvdx -= Vb * uaby * gx;
-        dvdy -= Vb * uaby * gy;
-      }
-    };
-    // fluid neighbours: (12) with m_b for the same phase and rho_a V_b for the other
-    // (terms::continuity); delta-SPH within the phase (terms::density_diffusion)
-    for (long k = 0; k < nf; ++k) {
-      const std::uint32_t b = jb[k];
-      const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
-      const double r2 = rx * rx + ry * ry;
-      if (r2 < sup2) {
-        const double r = std::sqrt(r2);
-        const double dw = Kc.F(r);
-        const double gx = dw * rx, gy = dw * ry;
-        const double uabx = vxa - VX[b], uaby = vya - VY[b];
-        const double ug = uabx * gx + uaby * gy;
-        const double Vb = VOL[b];
-        const bool same = pha == PH[b];
-        drho_same += same ? M[b] * ug : 0.0;
-        drho_other += same ? 0.0 : Vb * ug;
-        if (diffusion) diff += same ? (rhoa - RHO[b]) * (rx * gx + ry * gy) / (r2 + eta) * Vb : 0.0;
-        if constexpr (WS) ws += Kc.W(r) * Vb;
-        moments(Vb, rx, ry, gx, gy, uabx, uaby);
-        ++cnt;
-      }
-    }
-    // wall and body neighbours count as "other phase" neighbours carrying the wall's velocity
-    for (long k = nf; k < nall; ++k) {
-      const std::uint32_t b = jb[k];
-      const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
-      const double r2 = rx * rx + ry * ry;
-      if (r2 < sup2) {
-        const double r = std::sqrt(r2);
-        const double dw = Kc.F(r);
-        const double gx = dw * rx, gy = dw * ry;
-        const double uabx = vxa - VX[b], uaby = vya - VY[b];
-        const double Vb = VOL[b];
-        drho_other += Vb * (uabx * gx + uaby * gy);
-        if constexpr (WS) ws += Kc.W(r) * Vb;
-        moments(Vb, rx, ry, gx, gy, uabx, uaby);
-        ++cnt;
-      }
-    }
-    pairs += cnt;
-    P.drho[a] = drho_same + rhoa * drho_other + dcoef * diff;
-    P.wsum[a] = WS ? ws + w0 * VOL[a] : 1.0;  // the kernel sum only feeds the free-surface rule
-    if constexpr (KGC) {
-      const auto L = terms::correction_matrix(mxx, mxy, myy);
-      P.cxx[a] = L.xx;
-      P.cxy[a] = L.xy;
-      P.cyy[a] = L.yy;
-    }
-    if constexpr (SPS) {
-      gxx[a] = dudx;
-      gxy[a] = dudy;
-      gyx[a] = dvdx;
-      gyy[a] = dvdy;
-    }
-  }
-  return pairs;
-}
-
-
-// Reaction (21) on solid particle a: minus m_f times the acceleration (20) it gives each fluid
-// neighbour f (with the artificial viscosity when on).
-template <KernelType KT, bool KGC>
-static void solid_reaction(const PassData& d, const Kernel& Kc, std::size_t a) {
-  const Model& cs = d.cs;
-  const CellGrid& grid = d.grid;
-  const NeighbourList& nl = d.nl;
-  Particles& P = d.P;
-  const std::vector<double>& mu = d.mu;
-  const double sup2 = Kc.support() * Kc.support();
-  const double h = d.h, eta = 0.01 * h * h, c0 = d.c0;
-  const double alpha_av = cs.artificial_viscosity;
-  const bool av = alpha_av > 0, no_slip = cs.wall_no_slip;
-  const bool hydro_wall = cs.wall_pressure == Model::WallPressure::MirrorHydrostatic;
-  const bool extrapolated = cs.wall_pressure == Model::WallPressure::Extrapolated;
-  const double gvx = cs.gravity[0], gvy = cs.gravity[1];
-  const double xa = P.x[a], ya = P.y[a], vxa = P.vx[a], vya = P.vy[a];
-  const double Va = d.s.vol[a];
-  double fx = 0, fy = 0;
-  for (const std::uint32_t* j = nl.begin(a); j != nl.end(a); ++j) {
-    const std::uint32_t f = *j;
-    const double rx = grid.dx_image(P.x[f] - xa), ry = P.y[f] - ya;
-    const double r2 = rx * rx + ry * ry;
-    if (r2 >= sup2) continue;
-    const double r = std::sqrt(r2);
-    const double dw = Kc.F(r);
-    const double gx = dw * rx, gy = dw * ry;
-    const double rhof = P.rho[f];
-    const double muf = mu[static_cast<std::size_t>(P.phase[f])] + (P.turbulence ? rhof * P.nut[f] : 0.0);
-    const double pw = extrapolated ? P.p[a] : terms::wall_pressure(hydro_wall, P.p[f], rhof, gvx, gvy, rx, ry);
-    const terms::Sym2 Lf = KGC ? terms::Sym2{P.cxx[f], P.cxy[f], P.cyy[f]} : terms::Sym2{};
-    const double cgx = Lf.xx * gx + Lf.xy * gy, cgy = Lf.xy * gx + Lf.yy * gy;
-    const auto acc = terms::wall_force(Va, rhof, P.p[f], pw, (KGC ? d.s.tr[f] : 1.0) * muf, no_slip, rx, ry, r2, eta,
-                                       cgx, cgy, P.vx[f] - P.gvx[a], P.vy[f] - P.gvy[a], gx, gy);
-    double accx = acc.x, accy = acc.y;
-    if (av) {
-      const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhof * Va, rhof, rhof, rx, ry, r2, eta,
-                                                  P.vx[f] - vxa, P.vy[f] - vya, gx, gy);
-      accx += fa.x;
-      accy += fa.y;
-    }
-    fx -= P.mass[f] * accx;
-    fy -= P.mass[f] * accy;
-  }
-  P.fx[a] = fx;
-  P.fy[a] = fy;
-  P.ax[a] = 0;
-  P.ay[a] = 0;
-}
-
-// Pass 2: momentum (13)-(15), wall force (20), porous drag (24), and the reaction (21) on
-// body particles (and on fixed walls when asked).
-template <KernelType KT, bool KGC, bool LAM, bool SPS>
-static void force_pass(const PassData& d) {
-  const Kernel Kc(KT, d.h);
-  const Model& cs = d.cs;
-  const CellGrid& grid = d.grid;
-  const NeighbourList& nl = d.nl;
-  Particles& P = d.P;
-  const Scratch& S = d.s;
-  const std::vector<double>& mu = d.mu;
-  const std::size_t n = P.size();
-  const double sup2 = Kc.support() * Kc.support();
-  const double h = d.h, eta = 0.01 * h * h, c0 = d.c0;
-  const double cp = cs.interface_cp;
-  const bool no_slip = cs.wall_no_slip;
-  const double alpha_av = cs.artificial_viscosity;
-  const double gxg = cs.gravity[0] + cs.body_force[0], gyg = cs.gravity[1] + cs.body_force[1];
-  const auto wp_mode = cs.wall_pressure;
-  const bool hydro_wall = wp_mode == Model::WallPressure::MirrorHydrostatic;
-  const bool extrapolated = wp_mode == Model::WallPressure::Extrapolated;
-  const double gvx = cs.gravity[0], gvy = cs.gravity[1];
-  const double* X = P.x.data();
-  const double* Y = P.y.data();
-  const double* VX = P.vx.data();
-  const double* VY = P.vy.data();
-  const double* RHO = P.rho.data();
-  const double* M = P.mass.data();
-  const double* PR = P.p.data();
-  const double* RXX = P.rxx.data();
-  const double* RXY = P.rxy.data();
-  const double* RYY = P.ryy.data();
-  const double* NUT = P.nut.data();
-  const double* GVX = P.gvx.data();
-  const double* GVY = P.gvy.data();
-  const double* CXX = P.cxx.data();
-  const double* CXY = P.cxy.data();
-  const double* CYY = P.cyy.data();
-  const double* VOL = S.vol.data();
-  const double* QXX = S.qxx.data();
-  // with the correction: Q = (qxx, qxy, qyy) and tr per particle; without: Q = qxx I, tr = 1
-  const double* QXY = KGC ? S.qxy.data() : nullptr;
-  const double* QYY = KGC ? S.qyy.data() : nullptr;
-  const double* TR = S.tr.data();
-  const bool colagrossi = cs.pressure_form == Model::PressureForm::Colagrossi;
-  const double* WB = colagrossi ? VOL : M;  // pair weight of the pressure term
-  const bool av = alpha_av > 0;
-  const std::uint8_t* KIND = P.kind.data();
-  const std::int16_t* PH = P.phase.data();
-
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t a = 0; a < n; ++a) {
-    const double xa = X[a], ya = Y[a], vxa = VX[a], vya = VY[a];
-    if (KIND[a] == kFluid) {
-      const int pha = PH[a];
-      const double rhoa = RHO[a], pa = PR[a], mua = mu[static_cast<std::size_t>(pha)];
-      const double inv_rhoa = 1.0 / rhoa;
-      const double pscale = colagrossi ? inv_rhoa : 1.0;
-      const double rxxa = SPS ? RXX[a] * inv_rhoa : 0.0, rxya = SPS ? RXY[a] * inv_rhoa : 0.0,
-                   ryya = SPS ? RYY[a] * inv_rhoa : 0.0;
-      // the wall's viscous stress carries the eddy viscosity too (Smagorinsky wall friction)
-      const double mua_wall = mua + (SPS ? rhoa * NUT[a] : 0.0);
-      const terms::Sym2 La = KGC ? terms::Sym2{CXX[a], CXY[a], CYY[a]} : terms::Sym2{};
-      const double qxxa = QXX[a];
-      const double qxya = KGC ? QXY[a] : 0.0, qyya = KGC ? QYY[a] : qxxa, tra = KGC ? TR[a] : 1.0;
-      double ax = 0, ay = 0, apx = 0, apy = 0;
-      const std::uint32_t* const jb = nl.begin(a);
-      const std::uint32_t* const js = nl.split(a);
-      const std::uint32_t* const je = nl.end(a);
-      for (const std::uint32_t* j = jb; j != js; ++j) {
-        const std::uint32_t b = *j;
-        const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
-        const double r2 = rx * rx + ry * ry;
-        if (r2 >= sup2) continue;
-        const double r = std::sqrt(r2);
-        const double dw = Kc.F(r);
-        const double gx = dw * rx, gy = dw * ry;
-        const double uabx = vxa - VX[b], uaby = vya - VY[b];
-        const int phb = PH[b];
-        const double mb = M[b];
-        // minus (13) (terms::pressure_corrected): Q = p/rho^2 L and weight m_b, or, in
-        // Colagrossi's form (terms::pressure_colagrossi), Q = p L and weight V_b (times 1/rho_a below)
-        const double fab = -(1.0 + terms::interface_coefficient(pha == phb, cp)) * WB[b];
-        const double sxx = qxxa + QXX[b];
-        const double sxy = KGC ? qxya + QXY[b] : 0.0, syy = KGC ? qyya + QYY[b] : sxx;
-        apx += fab * (sxx * gx + sxy * gy);
-        apy += fab * (sxy * gx + syy * gy);
-        if constexpr (LAM) {
-          // (14) (terms::laminar), normalised by the mean trace of the correction matrices
-          const double fv = (KGC ? 0.5 * (tra + TR[b]) : 1.0) * VOL[b] * (mua + mu[static_cast<std::size_t>(phb)]) *
-                            (rx * gx + ry * gy) * inv_rhoa / (r2 + eta);
-          ax += fv * uabx;
-          ay += fv * uaby;
-        }
-        if constexpr (SPS) {
-          // minus (15) (terms::reynolds_stress): m_b R_b / rho_b = V_b R_b
-          const double Vb = VOL[b];
-          const double txx = mb * rxxa + Vb * RXX[b], txy = mb * rxya + Vb * RXY[b], tyy = mb * ryya + Vb * RYY[b];
-          ax -= txx * gx + txy * gy;
-          ay -= txy * gx + tyy * gy;
-        }
-        if (av) {
-          const auto fa = terms::artificial_viscosity(alpha_av, c0, h, mb, rhoa, RHO[b], rx, ry, r2, eta, uabx, uaby, gx, gy);
-          ax += fa.x;
-          ay += fa.y;
-        }
-      }
-      for (const std::uint32_t* j = js; j != je; ++j) {
-        const std::uint32_t b = *j;
-        const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
-        const double r2 = rx * rx + ry * ry;
-        if (r2 >= sup2) continue;
-        const double r = std::sqrt(r2);
-        const double dw = Kc.F(r);
-        const double gx = dw * rx, gy = dw * ry;
-        const double Vb = VOL[b];
-        const double pw = extrapolated ? PR[b] : terms::wall_pressure(hydro_wall, pa, rhoa, gvx, gvy, rx, ry);
-        const double cgx = La.xx * gx + La.xy * gy, cgy = La.xy * gx + La.yy * gy;
-        const auto fw = terms::wall_force(Vb, rhoa, pa, pw, tra * mua_wall, no_slip, rx, ry, r2, eta, cgx, cgy,
-                                          vxa - GVX[b], vya - GVY[b], gx, gy);
-        ax += fw.x;
-        ay += fw.y;
-        if (av) {
-          const auto fa = terms::artificial_viscosity(alpha_av, c0, h, rhoa * Vb, rhoa, rhoa, rx, ry, r2, eta,
-                                                      vxa - VX[b], vya - VY[b], gx, gy);
-          ax += fa.x;
-          ay += fa.y;
-        }
-      }
-      ax += pscale * apx + gxg;
-      ay += pscale * apy + gyg;
-      P.ax[a] = ax;
-      P.ay[a] = ay;
-      P.fx[a] = 0;
-      P.fy[a] = 0;
-    } else if (KIND[a] == kBody) {
-      solid_reaction<KT, KGC>(d, Kc, a);
-    } else {
-      P.fx[a] = 0;
-      P.fy[a] = 0;
-      P.ax[a] = 0;
-      P.ay[a] = 0;
-    }
-  }
-}
-
-// One loop per combination of the optional pair terms, chosen at run time.
-template <KernelType KT>
-static void force_pass_any(const PassData& d, bool kgc, bool lam, bool sps) {
-  if (kgc) {
-    if (lam && sps) return force_pass<KT, true, true, true>(d);
-    if (lam) return force_pass<KT, true, true, false>(d);
-    if (sps) return force_pass<KT, true, false, true>(d);
-    return force_pass<KT, true, false, false>(d);
-  }
-  if (lam && sps) return force_pass<KT, false, true, true>(d);
-  if (lam) return force_pass<KT, false, true, false>(d);
-  if (sps) return force_pass<KT, false, false, true>(d);
-  return force_pass<KT, false, false, false>(d);
-}
-
-// The Verlet scheme's single pass (time.scheme = "verlet", as in DualSPHysics): continuity (12)
-// with delta-SPH, the kernel sum (19), momentum (13)-(14), the wall force (20) and the
-// reactions (21), all at one state, so every pair is visited once a step instead of twice.
-// Without the correction matrix (L = I) and the Smagorinsky stress (load_case refuses both).
-template <KernelType KT, bool LAM, bool WS>
-static long fused_pass(const PassData& d) {
-  const Kernel Kc(KT, d.h);
-  const Model& cs = d.cs;
-  const CellGrid& grid = d.grid;
-  const NeighbourList& nl = d.nl;
-  Particles& P = d.P;
-  const Scratch& S = d.s;
-  const std::vector<double>& mu = d.mu;
-  const std::size_t n = P.size();
-  const double sup2 = Kc.support() * Kc.support();
-  const double h = d.h, eta = 0.01 * h * h, c0 = d.c0;
-  const double dcoef = 2.0 * cs.delta_sph * h * c0;
-  const double w0 = Kc.W(0.0);
-  const double cp = cs.interface_cp;
-  const bool no_slip = cs.wall_no_slip;
-  const double alpha_av = cs.artificial_viscosity;
-  const bool av = alpha_av > 0;
-  const double ach = alpha_av * c0 * h;
-  const double gxg = cs.gravity[0] + cs.body_force[0], gyg = cs.gravity[1] + cs.body_force[1];
-  const bool hydro_wall = cs.wall_pressure == Model::WallPressure::MirrorHydrostatic;
-  const bool extrapolated = cs.wall_pressure == Model::WallPressure::Extrapolated;
-  const double gvx = cs.gravity[0], gvy = cs.gravity[1];
-  const double* X = P.x.data();
-  const double* Y = P.y.data();
-  const double* VX = P.vx.data();
-  const double* VY = P.vy.data();
-  const double* RHO = P.rho.data();
-  const double* M = P.mass.data();
-  const double* PR = P.p.data();
-  const double* GVX = P.gvx.data();
-  const double* GVY = P.gvy.data();
-  const double* VOL = S.vol.data();
-  const double* QXX = S.qxx.data();
-  const bool colagrossi = cs.pressure_form == Model::PressureForm::Colagrossi;
-  const double* WB = colagrossi ? VOL : M;
-  const std::uint8_t* KIND = P.kind.data();
-  const std::int16_t* PH = P.phase.data();
-  long pairs = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
-  for (std::size_t a = 0; a < n; ++a) {
-    if (KIND[a] != kFluid) {
-      P.drho[a] = 0;
-      P.wsum[a] = 1.0;
-      if (KIND[a] == kBody) {
-        solid_reaction<KT, false>(d, Kc, a);
-      } else {
-        P.fx[a] = P.fy[a] = P.ax[a] = P.ay[a] = 0;
-      }
-      continue;
-    }
-    const double xa = X[a], ya = Y[a], vxa = VX[a], vya = VY[a], rhoa = RHO[a], pa = PR[a];
-    const int pha = PH[a];
-    const double mua = mu[static_cast<std::size_t>(pha)], inv_rhoa = 1.0 / rhoa;
-    const double pscale = colagrossi ? inv_rhoa : 1.0;
-    const double mua_wall = mua;  // no eddy viscosity in this scheme
-    const double qxxa = QXX[a];
-    // few accumulators (they live in registers): drho sums (12) and delta-SPH, (ax, ay) every force
-    double drho = 0, ws = 0, ax = 0, ay = 0;
-    long cnt = 0;
-    const std::uint32_t* const jb = nl.begin(a);
-    const std::uint32_t* const js = nl.split(a);
-    const std::uint32_t* const je = nl.end(a);
-    for (const std::uint32_t* j = jb; j != js; ++j) {
-      const std::uint32_t b = *j;
-      const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
-      const double r2 = rx * rx + ry * ry;
-      if (r2 >= sup2) continue;
-      const double r = std::sqrt(r2);
-      const double dw = Kc.F(r);
-      const double gx = dw * rx, gy = dw * ry;
-      const double uabx = vxa - VX[b], uaby = vya - VY[b];
-      const double ug = uabx * gx + uaby * gy;
-      const double Vb = VOL[b], mb = M[b], rhob = RHO[b];
-      const int phb = PH[b];
-      const bool same = pha == phb;
-      // one division a pair: 1/(r^2 + eta) and, for the artificial viscosity, 1/(rho_bar (r^2 + eta))
-      const double d1 = r2 + eta, rbar = 0.5 * (rhoa + rhob);
-      const double inv = 1.0 / (d1 * rbar), inv_d1 = rbar * inv;
-      const double rg = (rx * gx + ry * gy) * inv_d1;
-      // (12): m_b for the same phase, rho_a V_b for the other; delta-SPH within the phase
-      drho += same ? mb * ug + dcoef * (rhoa - rhob) * rg * Vb : rhoa * Vb * ug;
-      if constexpr (WS) ws += Kc.W(r) * Vb;
-      // minus (13), and the artificial viscosity: -m_b Pi_ab grad W
-      double f = -(1.0 + terms::interface_coefficient(same, cp)) * WB[b] * (qxxa + QXX[b]) * pscale;
-      if (av) f -= mb * terms::artificial_viscosity_pi(ach, uabx * rx + uaby * ry, inv);
-      ax += f * gx;
-      ay += f * gy;
-      if constexpr (LAM) {
-        const double fv = Vb * (mua + mu[static_cast<std::size_t>(phb)]) * rg * inv_rhoa;
-        ax += fv * uabx;
-        ay += fv * uaby;
-      }
-      ++cnt;
-    }
-    for (const std::uint32_t* j = js; j != je; ++j) {
-      const std::uint32_t b = *j;
-      const double rx = grid.dx_image(xa - X[b]), ry = ya - Y[b];
-      const double r2 = rx * rx + ry * ry;
-      if (r2 >= sup2) continue;
-      const double r = std::sqrt(r2);
-      const double dw = Kc.F(r);
-      const double gx = dw * rx, gy = dw * ry;
-      const double Vb = VOL[b];
-      const double uabx = vxa - VX[b], uaby = vya - VY[b];
-      drho += rhoa * Vb * (uabx * gx + uaby * gy);
-      if constexpr (WS) ws += Kc.W(r) * Vb;
-      const double pw = extrapolated ? PR[b] : terms::wall_pressure(hydro_wall, pa, rhoa, gvx, gvy, rx, ry);
-      const auto fw = terms::wall_force(Vb, rhoa, pa, pw, mua_wall, no_slip, rx, ry, r2, eta, gx, gy, vxa - GVX[b],
-                                        vya - GVY[b], gx, gy);
-      ax += fw.x;
-      ay += fw.y;
-      if (av) {
-        const double pi = terms::artificial_viscosity_pi(ach, uabx * rx + uaby * ry, inv_rhoa / (r2 + eta));
-        ax -= rhoa * Vb * pi * gx;
-        ay -= rhoa * Vb * pi * gy;
-      }
-      ++cnt;
-    }
-    pairs += cnt;
-    P.drho[a] = drho;
-    P.wsum[a] = WS ? ws + w0 * VOL[a] : 1.0;
-    P.ax[a] = ax + gxg;
-    P.ay[a] = ay + gyg;
-    P.fx[a] = 0;
-    P.fy[a] = 0;
-  }
-  return pairs;
-}
-
-// Pressure of wall and body particles (Adami, Hu & Adams 2012): the Shepard average of the
-// surrounding fluid pressure plus the hydrostatic term, p_w = sum_f (p_f + rho_f (g - a_w).r_wf) W / sum_f W.
-template <KernelType KT>
-static void wall_pressure_pass(const PassData& d) {
-  const Kernel Kc(KT, d.h);
-  const CellGrid& grid = d.grid;
-  const NeighbourList& nl = d.nl;
-  Particles& P = d.P;
-  const std::size_t n = P.size();
-  const double sup2 = Kc.support() * Kc.support();
-  const double gvx = d.cs.gravity[0], gvy = d.cs.gravity[1];
-  const bool extrapolate_p = d.cs.wall_pressure == Model::WallPressure::Extrapolated;
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t w = 0; w < n; ++w) {
-    if (P.kind[w] == kFluid) continue;
-    const double xw = P.x[w], yw = P.y[w];
-    double num = 0, den = 0, ux = 0, uy = 0;
-    for (const std::uint32_t* j = nl.begin(w); j != nl.end(w); ++j) {
-      const std::uint32_t f = *j;
-      const double rx = grid.dx_image(xw - P.x[f]), ry = yw - P.y[f];
-      const double r2 = rx * rx + ry * ry;
-      if (r2 >= sup2) continue;
-      const double wk = Kc.W(std::sqrt(r2));
-      num += (P.p[f] + P.rho[f] * (gvx * rx + gvy * ry)) * wk;
-      ux += P.vx[f] * wk;
-      uy += P.vy[f] * wk;
-      den += wk;
-    }
-    if (extrapolate_p) {
-      const double pw = den > 0 ? num / den : 0.0;
-      P.p[w] = pw > 0 ? pw : 0.0;
-    }
-    P.gvx[w] = den > 0 ? 2.0 * P.vx[w] - ux / den : P.vx[w];
-    P.gvy[w] = den > 0 ? 2.0 * P.vy[w] - uy / den : P.vy[w];
-  }
-}
+// ------------------------------------------------------------------------------------------
+// The pair passes (pair_passes.hpp) and the per-particle work around them.
 
 namespace {
 
-void update_volumes(System& S) {
-  const std::size_t n = S.P.size();
-  S.scratch.vol.resize(n);
+// Before pass 1: V = m/rho and the phase as a number; the sums of the pass zeroed.
+void prepare_density(System& S, const DensityFlags& f) {
+  Particles& P = S.P;
+  Scratch& Q = S.scratch;
+  const std::size_t n = P.size();
+  Q.vol.resize(n), Q.phase.resize(n);
+  P.drho.resize(n), P.wsum.resize(n);
+  if (f.gradient) Q.gxx.resize(n), Q.gxy.resize(n), Q.gyx.resize(n), Q.gyy.resize(n);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) S.scratch.vol[i] = S.P.mass[i] / S.P.rho[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    Q.vol[i] = P.mass[i] / P.rho[i];
+    Q.phase[i] = P.phase[i];
+    P.drho[i] = 0, P.wsum[i] = 0;
+    if (f.correction) P.cxx[i] = P.cxy[i] = P.cyy[i] = 0;
+    if (f.gradient) Q.gxx[i] = Q.gxy[i] = Q.gyx[i] = Q.gyy[i] = 0;
+  }
 }
 
-// Per-particle factors of the force pass: V = m/rho, Q = p/rho^2 L and tr = (L_xx + L_yy)/2.
-void update_force_factors(System& S) {
-  update_volumes(S);
+// Before pass 2: V = m/rho, 1/rho, Q = p/rho^2 L (or p L), tr = (L_xx + L_yy)/2, the viscosities,
+// R/rho; the sums of the pass zeroed.
+void prepare_forces(System& S) {
   const Model& m = S.model();
-  const Particles& P = S.P;
-  const std::size_t n = P.size();
+  Particles& P = S.P;
   Scratch& Q = S.scratch;
-  const bool kgc = m.kernel_correction;
-  Q.qxx.resize(n);
-  // without the correction L = I: only qxx is needed (kept small for memory)
-  Q.qxy.resize(kgc ? n : 0);
-  Q.qyy.resize(kgc ? n : 0);
-  Q.tr.resize(kgc ? n : 0);
+  const std::size_t n = P.size();
+  const bool kgc = m.kernel_correction, sps = P.turbulence;
   const bool colagrossi = m.pressure_form == Model::PressureForm::Colagrossi;
+  for (auto* v : {&Q.vol, &Q.phase, &Q.qxx, &Q.inv_rho, &Q.mu, &Q.mu_wall}) v->resize(n);
+  // without the correction L = I: only qxx is needed (kept small for memory)
+  for (auto* v : {&Q.qxy, &Q.qyy, &Q.tr}) v->resize(kgc ? n : 0);
+  for (auto* v : {&Q.rxx, &Q.rxy, &Q.ryy}) v->resize(sps ? n : 0);
+  P.ax.resize(n), P.ay.resize(n), P.fx.resize(n), P.fy.resize(n);
+  const double* MU = S.mu.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const bool fluid = P.kind[i] == kFluid;
+    const double rho = P.rho[i], inv = 1.0 / rho;
+    Q.vol[i] = P.mass[i] * inv;
+    Q.inv_rho[i] = inv;
+    Q.phase[i] = P.phase[i];
+    const double mu = fluid ? MU[P.phase[i]] : 0.0;
+    Q.mu[i] = mu;
+    Q.mu_wall[i] = mu + (sps && fluid ? rho * P.nut[i] : 0.0);
     // Q = p/rho^2 L (eq. 13) or p L (Colagrossi: the pair weight is then V_b / rho_a, not m_b)
-    const double f = !fluid ? 0.0 : colagrossi ? P.p[i] : P.p[i] / (P.rho[i] * P.rho[i]);
+    const double f = !fluid ? 0.0 : colagrossi ? P.p[i] : P.p[i] * inv * inv;
     const double lxx = kgc && fluid ? P.cxx[i] : 1.0, lxy = kgc && fluid ? P.cxy[i] : 0.0,
                  lyy = kgc && fluid ? P.cyy[i] : 1.0;
     Q.qxx[i] = f * lxx;
@@ -637,10 +143,61 @@ void update_force_factors(System& S) {
       Q.qyy[i] = f * lyy;
       Q.tr[i] = 0.5 * (lxx + lyy);
     }
+    if (sps) {
+      Q.rxx[i] = fluid ? P.rxx[i] * inv : 0.0;
+      Q.rxy[i] = fluid ? P.rxy[i] * inv : 0.0;
+      Q.ryy[i] = fluid ? P.ryy[i] * inv : 0.0;
+    }
+    P.ax[i] = P.ay[i] = P.fx[i] = P.fy[i] = 0;
   }
 }
 
-PassData pass_data(System& S) { return PassData{S.model(), S.grid, S.nlist, S.P, S.mu, S.nu, S.scratch, S.c0, S.K.h}; }
+// After pass 2: gravity and the body force on the fluid.
+void add_gravity(System& S) {
+  const Model& m = S.model();
+  Particles& P = S.P;
+  const std::size_t n = P.size();
+  const double gx = m.gravity[0] + m.body_force[0], gy = m.gravity[1] + m.body_force[1];
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (P.kind[i] == kFluid) {
+      P.ax[i] += gx;
+      P.ay[i] += gy;
+    }
+}
+
+// After pass 1: the kernel sum with the particle's own term, and the correction matrix from its
+// moments (the identity for a solid or an ill-conditioned neighbourhood).
+void finish_density(System& S, const DensityFlags& f) {
+  Particles& P = S.P;
+  const std::size_t n = P.size();
+  const double w0 = S.K.W(0.0);
+  const double* V = S.scratch.vol.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    if (P.kind[a] != kFluid) {
+      P.drho[a] = 0;
+      P.wsum[a] = 1.0;
+      continue;
+    }
+    P.wsum[a] = f.kernel_sum ? P.wsum[a] + w0 * V[a] : 1.0;  // the kernel sum only feeds the free-surface rule
+    if (f.correction) {
+      const auto L = terms::correction_matrix(P.cxx[a], P.cxy[a], P.cyy[a]);
+      P.cxx[a] = L.xx;
+      P.cxy[a] = L.xy;
+      P.cyy[a] = L.yy;
+    }
+  }
+}
+
+DensityFlags density_flags(const Model& m, bool fused) {
+  DensityFlags f;
+  f.correction = !fused && m.kernel_correction;
+  f.gradient = !fused && m.smagorinsky_cs > 0;
+  f.kernel_sum = m.free_surface_beta > 0;
+  f.diffusion = m.delta_sph != 0.0;
+  return f;
+}
 
 }  // namespace
 
@@ -648,50 +205,50 @@ void wall_pressures(System& S) {
   const Model& m = S.model();
   if (m.wall_pressure != Model::WallPressure::Extrapolated && !m.wall_no_slip) return;
   const double t0 = omp_get_wtime();
-  const PassData d = pass_data(S);
-  with_kernel(m.kernel, [&](auto kt) { wall_pressure_pass<decltype(kt)::value>(d); });
+  Particles& P = S.P;
+  const std::size_t n = P.size();
+  Scratch& Q = S.scratch;
+  for (auto* v : {&Q.wnum, &Q.wden, &Q.wux, &Q.wuy, &Q.grx, &Q.gry}) v->resize(n);
+  const auto& bodies = S.bodies();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Q.wnum[i] = Q.wden[i] = Q.wux[i] = Q.wuy[i] = 0;
+    // the pressure a body's particle carries is that of g minus the body's acceleration
+    const int k = P.body[i];
+    const RigidBody* b = k >= 0 ? bodies[static_cast<std::size_t>(k)] : nullptr;
+    Q.grx[i] = m.gravity[0] - (b ? b->acc_x : 0.0);
+    Q.gry[i] = m.gravity[1] - (b ? b->acc_y : 0.0);
+  }
+  wall_sums_pass(S);
+  const bool extrapolate_p = m.wall_pressure == Model::WallPressure::Extrapolated;
+#pragma omp parallel for schedule(static)
+  for (std::size_t w = 0; w < n; ++w) {
+    if (P.kind[w] == kFluid) continue;
+    const double den = Q.wden[w];
+    if (extrapolate_p) {
+      const double pw = den > 0 ? Q.wnum[w] / den : 0.0;
+      P.p[w] = pw > 0 ? pw : 0.0;
+    }
+    P.gvx[w] = den > 0 ? 2.0 * P.vx[w] - Q.wux[w] / den : P.vx[w];
+    P.gvy[w] = den > 0 ? 2.0 * P.vy[w] - Q.wuy[w] / den : P.vy[w];
+  }
   S.times.interaction += omp_get_wtime() - t0;
 }
 
 void density_rates(System& S) {
-  const Model& m = S.model();
   const double t0 = omp_get_wtime();
-  const std::size_t n = S.P.size();
-  Scratch& Q = S.scratch;
-  if (m.smagorinsky_cs > 0) {
-    Q.gxx.resize(n);
-    Q.gxy.resize(n);
-    Q.gyx.resize(n);
-    Q.gyy.resize(n);
-  }
-  update_volumes(S);
-  const PassData d = pass_data(S);
-  S.pairs = with_kernel(m.kernel, [&](auto kt) {
-    constexpr KernelType KT = decltype(kt)::value;
-    const bool kgc = m.kernel_correction, sps = m.smagorinsky_cs > 0, ws = m.free_surface_beta > 0;
-    auto run = [&](auto k, auto sp) {
-      return ws ? density_pass<KT, decltype(k)::value, decltype(sp)::value, true>(d, Q.gxx, Q.gxy, Q.gyx, Q.gyy)
-                : density_pass<KT, decltype(k)::value, decltype(sp)::value, false>(d, Q.gxx, Q.gxy, Q.gyx, Q.gyy);
-    };
-    using T = std::true_type;
-    using F = std::false_type;
-    if (kgc && sps) return run(T{}, T{});
-    if (kgc) return run(T{}, F{});
-    if (sps) return run(F{}, T{});
-    return run(F{}, F{});
-  });
+  const DensityFlags f = density_flags(S.model(), false);
+  prepare_density(S, f);
+  S.pairs = density_pass(S, f);
+  finish_density(S, f);
   S.times.interaction += omp_get_wtime() - t0;
 }
 
 void compute_rates(System& S) {
-  const Model& m = S.model();
   const double t0 = omp_get_wtime();
-  update_force_factors(S);
-  const PassData d = pass_data(S);
-  with_kernel(m.kernel, [&](auto kt) {
-    constexpr KernelType KT = decltype(kt)::value;
-    force_pass_any<KT>(d, m.kernel_correction, m.laminar_viscosity, m.smagorinsky_cs > 0);
-  });
+  prepare_forces(S);
+  force_pass(S);
+  add_gravity(S);
   S.forces();
   S.times.interaction += omp_get_wtime() - t0;
   const double t1 = omp_get_wtime();
@@ -700,25 +257,43 @@ void compute_rates(System& S) {
 }
 
 void fused_rates(System& S) {
-  const Model& m = S.model();
   const double t0 = omp_get_wtime();
   update_pressure(S);
-  update_force_factors(S);
   S.times.interaction += omp_get_wtime() - t0;
   wall_pressures(S);
   const double t1 = omp_get_wtime();
-  const PassData d = pass_data(S);
-  S.pairs = with_kernel(m.kernel, [&](auto kt) {
-    constexpr KernelType KT = decltype(kt)::value;
-    const bool lam = m.laminar_viscosity, ws = m.free_surface_beta > 0;
-    if (lam) return ws ? fused_pass<KT, true, true>(d) : fused_pass<KT, true, false>(d);
-    return ws ? fused_pass<KT, false, true>(d) : fused_pass<KT, false, false>(d);
-  });
+  const DensityFlags f = density_flags(S.model(), true);
+  prepare_density(S, f);
+  prepare_forces(S);
+  S.pairs = fused_pass(S, f);
+  finish_density(S, f);
+  add_gravity(S);
   S.forces();
   S.times.interaction += omp_get_wtime() - t1;
   const double t2 = omp_get_wtime();
   sum_body_loads(S);
   S.times.bodies += omp_get_wtime() - t2;
+}
+
+// Shepard filter (18) over same-phase neighbours (and the particle itself).
+void shepard_filter(System& S) {
+  Particles& P = S.P;
+  const std::size_t n = P.size();
+  Scratch& Q = S.scratch;
+  Q.wnum.resize(n), Q.wden.resize(n), Q.phase.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Q.wnum[i] = Q.wden[i] = 0;
+    Q.phase[i] = P.phase[i];
+  }
+  shepard_pass(S);
+  const double w0 = S.K.W(0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    if (P.kind[a] != kFluid) continue;
+    const double num = P.mass[a] * w0 + Q.wnum[a], den = P.mass[a] / P.rho[a] * w0 + Q.wden[a];
+    if (den > 0) P.rho[a] = num / den;
+  }
 }
 
 void sum_body_loads(System& S) {
@@ -757,36 +332,6 @@ void update_turbulence(System& S) {
     P.ryy[i] = s.ryy;
     P.nut[i] = s.nut;
   }
-}
-
-// Shepard filter (18) over same-phase neighbours (and the particle itself).
-void shepard_filter(System& S) {
-  Particles& P = S.P;
-  const std::size_t n = P.size();
-  std::vector<double> out(n);
-  const double sup2 = S.K.support() * S.K.support();
-  const Kernel K = S.K;
-  const double w0 = K.W(0.0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t a = 0; a < n; ++a) {
-    out[a] = P.rho[a];
-    if (P.kind[a] != kFluid) continue;
-    const int pha = P.phase[a];
-    double num = P.mass[a] * w0, den = P.mass[a] / P.rho[a] * w0;
-    const double xa = P.x[a], ya = P.y[a];
-    for (const std::uint32_t* j = S.nlist.begin(a); j != S.nlist.split(a); ++j) {
-      const std::uint32_t b = *j;
-      if (P.phase[b] != pha) continue;
-      const double rx = S.grid.dx_image(xa - P.x[b]), ry = ya - P.y[b];
-      const double r2 = rx * rx + ry * ry;
-      if (r2 >= sup2) continue;
-      const double w = K.W(std::sqrt(r2));
-      num += P.mass[b] * w;
-      den += P.mass[b] / P.rho[b] * w;
-    }
-    if (den > 0) out[a] = num / den;
-  }
-  for (std::size_t a = 0; a < n; ++a) P.rho[a] = out[a];
 }
 
 // Free-surface rule (19): a particle whose kernel sum is below beta gets rho = rho0.

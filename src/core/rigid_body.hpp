@@ -21,6 +21,9 @@ public:
   double vx = 0, vy = 0, omega = 0;
   double mass = 0, inertia = 0;
   double fx = 0, fy = 0, torque = 0;  // fluid force on the body, eq. (22)
+  // acceleration of its reference point (m/s^2), as its motion last set it: the pressure its
+  // particles carry for the fluid is that of g - a (wall_pressures)
+  double acc_x = 0, acc_y = 0;
   std::size_t particles = 0;
 
   /// Place its particles (position and velocity) from the pose: x = xc + R(theta) l,

@@ -75,12 +75,17 @@ std::size_t System::bytes() const {
   const Scratch& s = scratch;
   return P.bytes() + grid.cell_start.capacity() * 4 + grid.cell_of.capacity() * 4 + s.order.capacity() * 4 +
          (s.gxx.capacity() + s.gxy.capacity() + s.gyx.capacity() + s.gyy.capacity()) * 8 + nlist.bytes() +
-         (s.vol.capacity() + s.qxx.capacity() + s.qxy.capacity() + s.qyy.capacity() + s.tr.capacity()) * 8;
+         (s.vol.capacity() + s.phase.capacity() + s.qxx.capacity() + s.qxy.capacity() + s.qyy.capacity() +
+          s.tr.capacity() + s.inv_rho.capacity() + s.mu.capacity() + s.mu_wall.capacity() + s.rxx.capacity() +
+          s.rxy.capacity() + s.ryy.capacity() + s.grx.capacity() + s.gry.capacity() + s.wnum.capacity() +
+          s.wden.capacity() + s.wux.capacity() + s.wuy.capacity()) * 8;
 }
 
 void System::step(double dt_cap) {
+  threads.before_step();
   if (model_.scheme == Model::Scheme::Verlet) step_verlet(*this, dt_cap);
   else step_position_verlet(*this, dt_cap);
+  threads.after_step();
 }
 
 }  // namespace boomsph

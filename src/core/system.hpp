@@ -15,6 +15,7 @@
 #include "core/model.hpp"
 #include "core/neighbours.hpp"
 #include "core/particles.hpp"
+#include "core/threads.hpp"
 
 namespace boomsph {
 
@@ -23,11 +24,17 @@ class RigidBody;
 /// Per-particle factors recomputed before each pass (not part of the state).
 struct Scratch {
   std::vector<double> vol;            // m / rho
+  std::vector<double> phase;          // the phase index, as a number the pair passes can compare
   std::vector<double> qxx, qxy, qyy;  // p / rho^2 times the correction matrix L
   std::vector<double> tr;             // (L_xx + L_yy) / 2
+  std::vector<double> inv_rho;        // 1 / rho
+  std::vector<double> mu, mu_wall;    // the phase's dynamic viscosity; with the eddy viscosity, at walls
+  std::vector<double> rxx, rxy, ryy;  // the Reynolds stress over rho, R / rho
+  std::vector<double> grx, gry;       // at a solid particle: gravity minus its acceleration
   // velocity gradient per particle (for Smagorinsky): du/dx, du/dy, dv/dx, dv/dy
   std::vector<double> gxx, gxy, gyx, gyy;
   std::vector<std::uint32_t> order;   // the cell sort's permutation
+  std::vector<double> wnum, wden, wux, wuy;  // sums over neighbours (wall pass, Shepard filter)
 };
 
 /// Wall-clock seconds spent in each part of the step, for summary.json.
@@ -66,6 +73,7 @@ public:
   long list_builds = 0;
   long next_id = 0;          // the id the next created particle gets
   StepTimes times;
+  ThreadGovernor threads;  // how many OpenMP threads the steps use (the same bits whatever it picks)
   std::vector<double> initial_phase_mass;  // per phase, kg per metre
 
   // components, in the order their hooks are called

@@ -393,6 +393,14 @@ Case build(const toml::table& root, const std::string& file) {
       if (pf == "paper") c.pressure_form = Model::PressureForm::Paper;
       else if (pf == "colagrossi") c.pressure_form = Model::PressureForm::Colagrossi;
       else s.fail("pressure_form", "must be \"paper\" or \"colagrossi\"");
+      const std::string iv = s.str("interface_viscosity", "sum");
+      if (iv == "sum") c.interface_viscosity = Model::InterfaceViscosity::Sum;
+      else if (iv == "harmonic") c.interface_viscosity = Model::InterfaceViscosity::Harmonic;
+      else s.fail("interface_viscosity", fmt::format("must be \"sum\" (eq. 14 as printed) or \"harmonic\" (got \"{}\")", iv));
+      const std::string it = s.str("interface_term", "paper");
+      if (it == "paper") c.interface_term = Model::InterfaceTerm::Paper;
+      else if (it == "difference") c.interface_term = Model::InterfaceTerm::Difference;
+      else s.fail("interface_term", fmt::format("must be \"paper\" ((1 + C_ab) on the pressure, eq. 13/16) or \"difference\" (got \"{}\")", it));
     }
     c.hydrostatic_init = s.boolean("hydrostatic_init", true);
     c.kernel_correction = s.boolean("kernel_correction", true);

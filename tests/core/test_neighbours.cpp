@@ -28,31 +28,52 @@ Particles random_particles(std::size_t n, double w, double h, unsigned seed, dou
   return P;
 }
 
-// Every particle's listed neighbours are exactly those a brute-force search finds within the
-// radius (minimum image when periodic): for a fluid particle its fluid neighbours first, then
-// its solid ones; for a solid particle its fluid neighbours only; never itself.
+// The lists hold exactly the pairs a brute-force search finds within the radius (minimum image
+// when periodic): every fluid-fluid pair once, under the particle in the lower column (the
+// column after it is the other's), or, in one column, the lower index; for each fluid particle
+// all its solid neighbours; nothing for a solid particle; never a particle itself.
 void expect_list_is_brute_force(const CellGrid& g, const Particles& P, const NeighbourList& nl, double radius) {
   ASSERT_EQ(nl.size(), P.size());
   const double r2 = radius * radius;
-  std::size_t checked = 0;
+  std::set<std::pair<std::uint32_t, std::uint32_t>> listed;  // (under, other)
   for (std::size_t a = 0; a < P.size(); ++a) {
-    std::set<std::uint32_t> fluid, solid;
-    for (std::size_t b = 0; b < P.size(); ++b) {
-      if (b == a) continue;
-      double dx = P.x[a] - P.x[b];
-      if (g.periodic_x) dx -= g.period * std::round(dx / g.period);
-      const double dy = P.y[a] - P.y[b];
-      if (dx * dx + dy * dy >= r2) continue;
-      if (P.is_fluid(b)) fluid.insert(static_cast<std::uint32_t>(b));
-      else if (P.is_fluid(a)) solid.insert(static_cast<std::uint32_t>(b));
+    if (!P.is_fluid(a)) {
+      EXPECT_EQ(nl.end(a), nl.begin(a)) << "a solid particle's list";
+      continue;
     }
-    const std::set<std::uint32_t> lf(nl.begin(a), nl.split(a)), ls(nl.split(a), nl.end(a));
-    ASSERT_EQ(lf.size(), static_cast<std::size_t>(nl.split(a) - nl.begin(a))) << "a neighbour listed twice";
-    EXPECT_EQ(lf, fluid) << "fluid neighbours of particle " << a;
-    EXPECT_EQ(ls, solid) << "solid neighbours of particle " << a;
-    checked += fluid.size() + solid.size();
+    for (const std::uint32_t* j = nl.begin(a); j != nl.split(a); ++j) {
+      ASSERT_TRUE(P.is_fluid(*j));
+      ASSERT_TRUE(listed.insert({static_cast<std::uint32_t>(a), *j}).second) << "listed twice";
+    }
+    std::set<std::uint32_t> solids;
+    for (const std::uint32_t* j = nl.split(a); j != nl.end(a); ++j) {
+      ASSERT_FALSE(P.is_fluid(*j));
+      solids.insert(*j);
+    }
+    std::set<std::uint32_t> want;
+    for (std::size_t b = 0; b < P.size(); ++b) {
+      if (P.is_fluid(b)) continue;
+      const double dx = g.dx_image(P.x[a] - P.x[b]), dy = P.y[a] - P.y[b];
+      if (dx * dx + dy * dy < r2) want.insert(static_cast<std::uint32_t>(b));
+    }
+    EXPECT_EQ(solids, want) << "solid neighbours of " << a;
   }
-  EXPECT_GT(checked, P.size());  // the test saw pairs
+  std::size_t pairs = 0;
+  for (std::size_t a = 0; a < P.size(); ++a)
+    for (std::size_t b = a + 1; b < P.size(); ++b) {
+      if (!P.is_fluid(a) || !P.is_fluid(b)) continue;
+      const double dx = g.dx_image(P.x[a] - P.x[b]), dy = P.y[a] - P.y[b];
+      if (dx * dx + dy * dy >= r2) continue;
+      ++pairs;
+      const int ca = g.column_of_cell(g.cell_of[a]), cb = g.column_of_cell(g.cell_of[b]);
+      // under a when b is in a's column (b has the higher index) or in the column after a's
+      const bool under_a = ca == cb || g.next_column(ca) == cb;
+      const auto key = under_a ? std::pair{static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b)}
+                               : std::pair{static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(a)};
+      EXPECT_EQ(listed.count(key), 1u) << "pair " << a << ", " << b << " (columns " << ca << ", " << cb << ")";
+    }
+  EXPECT_EQ(listed.size(), pairs) << "a listed pair beyond the radius";
+  EXPECT_GT(pairs, P.size());  // the test saw pairs
 }
 
 TEST(CellGrid, SortsByCellAndFindsEveryNeighbour) {
@@ -94,10 +115,14 @@ TEST(CellGrid, LatticeNeighboursAcrossThePeriodicSeam) {
   NeighbourList nl;
   nl.build(g, P, P.x.data(), P.y.data(), 0.15);
   expect_list_is_brute_force(g, P, nl, 0.15);
-  // in the middle row (j = 2) each particle has its 4 lattice neighbours and the 4 diagonal ones
+  // in the middle row (j = 2) each particle has 4 lattice and 4 diagonal neighbours, each pair
+  // listed under it or under the other, at the seam as everywhere
+  std::vector<int> seen(P.size(), 0);
+  for (std::size_t a = 0; a < P.size(); ++a)
+    for (const std::uint32_t* j = nl.begin(a); j != nl.split(a); ++j) ++seen[a], ++seen[*j];
   for (std::size_t a = 0; a < P.size(); ++a)
     if (std::abs(P.y[a] - 1.25) < 1e-9) {
-      EXPECT_EQ(nl.end(a) - nl.begin(a), 8) << "x = " << P.x[a];
+      EXPECT_EQ(seen[a], 8) << "x = " << P.x[a];
     }
 }
 

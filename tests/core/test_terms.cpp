@@ -1,4 +1,5 @@
-// Physics terms as units: antisymmetry (pair forces sum to zero), signs, and the closed forms.
+// The physics terms as units: each against a pair computed by hand, their signs, and the
+// properties that make a pass conserve momentum (a pair's two shares cancel).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,135 +12,141 @@ using namespace boomsph::terms;
 
 namespace {
 struct Pair {
-  double rx, ry, r2, gx, gy;
+  double rx, ry, r2, gx, gy, rg;  // r_ab, |r_ab|^2, grad_a W_ab, r_ab . grad_a W_ab
 };
 Pair make_pair(const Kernel& K, double rx, double ry) {
   const double r = std::hypot(rx, ry);
-  const double dw = K.dWdr(r) / r;
-  return {rx, ry, r * r, dw * rx, dw * ry};
+  const double f = K.dWdr(r) / r;
+  return {rx, ry, r * r, f * rx, f * ry, f * r * r};
 }
 }  // namespace
 
-TEST(Terms, PressurePairForcesSumToZero) {
+TEST(Terms, PressureIsTheSumOfBothFactorsTimesTheGradient) {
+  const Sym2<double> Qa{2.0, 0.5, 3.0}, Qb{1.0, -0.25, 4.0};
+  const V2<double> p = pressure(Qa, Qb, 0.1, -0.2);
+  // (Qa + Qb) g = [[3, 0.25], [0.25, 7]] (0.1, -0.2)
+  EXPECT_DOUBLE_EQ(p.x, 3.0 * 0.1 + 0.25 * -0.2);
+  EXPECT_DOUBLE_EQ(p.y, 0.25 * 0.1 + 7.0 * -0.2);
+  // a particle under positive pressure is pushed away from its neighbour: -m_b P . r_ab > 0
   const Kernel K(KernelType::NewCubic, 0.013);
-  const double ma = 0.11, mb = 0.093, rhoa = 1003, rhob = 851, pa = 3000, pb = 2500;
-  for (double cp : {0.0, 0.2}) {
-    const Pair ab = make_pair(K, 0.004, -0.007), ba = make_pair(K, -0.004, 0.007);
-    const V2 fa = pressure(cp, mb, pa, rhoa, pb, rhob, ab.gx, ab.gy);
-    const V2 fb = pressure(cp, ma, pb, rhob, pa, rhoa, ba.gx, ba.gy);
-    EXPECT_NEAR(ma * fa.x + mb * fb.x, 0.0, 1e-12);
-    EXPECT_NEAR(ma * fa.y + mb * fb.y, 0.0, 1e-12);
-    // repulsive for positive pressure: a is pushed away from b
-    EXPECT_GT(fa.x * ab.rx + fa.y * ab.ry, 0.0);
-    const Sym2 La{1.02, 0.01, 0.98}, Lb{1.05, -0.02, 1.01};
-    const V2 ca = pressure_corrected(cp, mb, pa, rhoa, La, pb, rhob, Lb, ab.gx, ab.gy);
-    const V2 cb = pressure_corrected(cp, ma, pb, rhob, Lb, pa, rhoa, La, ba.gx, ba.gy);
-    EXPECT_NEAR(ma * ca.x + mb * cb.x, 0.0, 1e-12);
-    EXPECT_NEAR(ma * ca.y + mb * cb.y, 0.0, 1e-12);
-  }
+  const Pair ab = make_pair(K, 0.004, -0.007);
+  const double q = 3000 / (1003.0 * 1003.0);
+  const V2<double> pg = pressure(Sym2<double>{q, 0, q}, Sym2<double>{q, 0, q}, ab.gx, ab.gy);
+  EXPECT_GT(-(pg.x * ab.rx + pg.y * ab.ry), 0.0);
 }
 
-TEST(Terms, ColagrossiPressureIsAntisymmetricAndMatchesEq13ForOneDensity) {
+TEST(Terms, ColagrossiFormCancelsAUniformPressureAcrossAnInterfaceWhereEq13DoesNot) {
+  // A water particle between an oil neighbour above and a water neighbour below, on a lattice
+  // of spacing dx (m = rho dx^2), in a uniform pressure p. Colagrossi's form (Q = p, weight
+  // V_b / rho_a) gives no net force; (13) (Q = p / rho^2, weight m_b) leaves one from the lighter
+  // neighbour.
   const Kernel K(KernelType::NewCubic, 0.013);
-  const double ma = 0.11, mb = 0.093, rhoa = 1003, rhob = 851, pa = 3000, pb = 2500;
-  const Pair ab = make_pair(K, 0.004, -0.007), ba = make_pair(K, -0.004, 0.007);
-  const Sym2 La{1.02, 0.01, 0.98}, Lb{1.05, -0.02, 1.01}, I{};
-  for (double cp : {0.0, 0.2}) {
-    const V2 ca = pressure_colagrossi(cp, mb, pa, rhoa, La, pb, rhob, Lb, ab.gx, ab.gy);
-    const V2 cb = pressure_colagrossi(cp, ma, pb, rhob, Lb, pa, rhoa, La, ba.gx, ba.gy);
-    EXPECT_NEAR(ma * ca.x + mb * cb.x, 0.0, 1e-12);
-    EXPECT_NEAR(ma * ca.y + mb * cb.y, 0.0, 1e-12);
-    EXPECT_GT(ca.x * ab.rx + ca.y * ab.ry, 0.0);  // repulsive
-    // with one density (and L = I) the two forms are the same expression
-    const V2 c1 = pressure_colagrossi(cp, mb, pa, rhoa, I, pb, rhoa, I, ab.gx, ab.gy);
-    const V2 p1 = pressure(cp, mb, pa, rhoa, pb, rhoa, ab.gx, ab.gy);
-    EXPECT_NEAR(c1.x, p1.x, 1e-12 * std::abs(p1.x));
-    EXPECT_NEAR(c1.y, p1.y, 1e-12 * std::abs(p1.y));
-  }
-  // A uniform pressure pushes nothing, also at the interface: a water particle between an oil
-  // neighbour above and a water neighbour below, on a lattice of spacing dx (m = rho dx^2).
-  // Colagrossi's form cancels exactly; (13) leaves a net force from the lighter neighbour.
-  const double dx = 0.01, p = 5000;
+  const double dx = 0.01, p = 5000, rw = 1000, ro = 850;
   const Pair up = make_pair(K, 0.0, -dx), down = make_pair(K, 0.0, dx);  // r_ab = r_a - r_b
-  const V2 c_up = pressure_colagrossi(0, 850 * dx * dx, p, 1000, I, p, 850, I, up.gx, up.gy);
-  const V2 c_dn = pressure_colagrossi(0, 1000 * dx * dx, p, 1000, I, p, 1000, I, down.gx, down.gy);
-  const V2 p_up = pressure(0, 850 * dx * dx, p, 1000, p, 850, up.gx, up.gy);
-  const V2 p_dn = pressure(0, 1000 * dx * dx, p, 1000, p, 1000, down.gx, down.gy);
-  EXPECT_NEAR(c_up.y + c_dn.y, 0.0, 1e-12 * std::abs(c_up.y));
-  EXPECT_GT(std::abs(p_up.y + p_dn.y), 0.01 * std::abs(p_up.y));
+  const double col_up = -(ro * dx * dx / ro) / rw * pressure(Sym2<double>{p, 0, p}, Sym2<double>{p, 0, p}, up.gx, up.gy).y;
+  const double col_dn = -(rw * dx * dx / rw) / rw * pressure(Sym2<double>{p, 0, p}, Sym2<double>{p, 0, p}, down.gx, down.gy).y;
+  const double qw = p / (rw * rw), qo = p / (ro * ro);
+  const double p13_up = -(ro * dx * dx) * pressure(Sym2<double>{qw, 0, qw}, Sym2<double>{qo, 0, qo}, up.gx, up.gy).y;
+  const double p13_dn = -(rw * dx * dx) * pressure(Sym2<double>{qw, 0, qw}, Sym2<double>{qw, 0, qw}, down.gx, down.gy).y;
+  EXPECT_NEAR(col_up + col_dn, 0.0, 1e-12 * std::abs(col_up));
+  EXPECT_GT(std::abs(p13_up + p13_dn), 0.01 * std::abs(p13_up));
 }
 
-TEST(Terms, InterfaceCoefficient) {
-  EXPECT_EQ(interface_coefficient(true, 0.2), 0.0);
-  EXPECT_EQ(interface_coefficient(false, 0.2), 0.2);
+TEST(Terms, InterfaceCoefficientAndTheDifferenceForm) {
+  EXPECT_EQ(interface_coefficient(true, 0.2, 0.0), 0.0);
+  EXPECT_EQ(interface_coefficient(false, 0.2, 0.0), 0.2);
+  // C_ab |p_a - p_b| / (rho_a rho_b): zero for equal pressures at any depth, symmetric in a, b
+  EXPECT_EQ(interface_difference(0.2, 24000.0, 24000.0, 1000.0, 850.0), 0.0);
+  EXPECT_EQ(interface_difference(0.2, 100.0, 100.0, 1000.0, 850.0), 0.0);
+  EXPECT_DOUBLE_EQ(interface_difference(0.2, 24100.0, 24000.0, 1000.0, 850.0), 0.2 * 100 / (1000.0 * 850.0));
+  EXPECT_DOUBLE_EQ(interface_difference(0.2, 24100.0, 24000.0, 1000.0, 850.0), interface_difference(0.2, 24000.0, 24100.0, 850.0, 1000.0));
+  // the same at 1 m and at 10 m depth: independent of the pressure level
+  EXPECT_DOUBLE_EQ(interface_difference(0.2, 9810.0 + 50, 9810.0, 1000.0, 850.0),
+                   interface_difference(0.2, 98100.0 + 50, 98100.0, 1000.0, 850.0));
 }
 
-TEST(Terms, LaminarViscosityIsAntisymmetricAndDissipative) {
+TEST(Terms, PairViscositySumOrHarmonic) {
+  const double mw = 1e-3, mo = 29.85;
+  EXPECT_DOUBLE_EQ(pair_viscosity(false, false, mw, mo, 4.0, 1e-300), mw + mo);   // (14) as printed
+  EXPECT_DOUBLE_EQ(pair_viscosity(true, false, mw, mo, 4.0, 1e-300), 4 * mw * mo / (mw + mo));
+  EXPECT_LT(pair_viscosity(true, false, mw, mo, 4.0, 1e-300), 4.0 * mw);          // the less viscous side carries it
+  EXPECT_DOUBLE_EQ(pair_viscosity(true, true, mw, mw, 4.0, 1e-300), 2 * mw);      // one phase: unchanged
+  EXPECT_DOUBLE_EQ(pair_viscosity(false, true, mw, mw, 4.0, 1e-300), 2 * mw);
+  EXPECT_EQ(pair_viscosity(true, false, 0.0, 0.0, 4.0, 1e-300), 0.0);
+}
+
+TEST(Terms, LaminarViscosityByHandAndDissipative) {
   const Kernel K(KernelType::NewCubic, 0.013);
-  const double ma = 0.1, mb = 0.12, rhoa = 1000, rhob = 995, mua = 1e-3, mub = 29.85, eta = 0.01 * K.h * K.h;
-  const Pair ab = make_pair(K, 0.006, 0.003), ba = make_pair(K, -0.006, -0.003);
-  const double uabx = 0.3, uaby = -0.1;
-  const V2 fa = laminar(mb, mua, mub, rhoa, rhob, ab.rx, ab.ry, ab.r2, eta, ab.gx, ab.gy, uabx, uaby);
-  const V2 fb = laminar(ma, mub, mua, rhob, rhoa, ba.rx, ba.ry, ba.r2, eta, ba.gx, ba.gy, -uabx, -uaby);
-  EXPECT_NEAR(ma * fa.x + mb * fb.x, 0.0, 1e-12);
-  EXPECT_NEAR(ma * fa.y + mb * fb.y, 0.0, 1e-12);
-  EXPECT_LT(fa.x * uabx + fa.y * uaby, 0.0);  // slows the relative motion
+  const double rhoa = 1000, rhob = 995, mu_ab = 1e-3 + 29.85, eta = 0.01 * K.h * K.h;
+  const Pair ab = make_pair(K, 0.006, 0.003);
+  const double k = laminar(mu_ab, rhoa, rhob, ab.rg, ab.r2 + eta);
+  EXPECT_DOUBLE_EQ(k, mu_ab * ab.rg / (rhoa * rhob * (ab.r2 + eta)));
+  // a gets m_b k u_ab: against the relative motion (k < 0)
+  const double uabx = 0.3, uaby = -0.1, mb = 0.12;
+  EXPECT_LT(mb * k * (uabx * uabx + uaby * uaby), 0.0);
 }
 
-TEST(Terms, ReynoldsStressIsAntisymmetric) {
-  const Kernel K(KernelType::NewCubic, 0.02);
-  const Pair ab = make_pair(K, 0.01, 0.013), ba = make_pair(K, -0.01, -0.013);
-  const double ma = 0.4, mb = 0.41, rhoa = 1000, rhob = 1001;
-  const V2 fa = reynolds_stress(mb, rhoa, 0.1, 0.02, 0.05, rhob, 0.12, -0.01, 0.04, ab.gx, ab.gy);
-  const V2 fb = reynolds_stress(ma, rhob, 0.12, -0.01, 0.04, rhoa, 0.1, 0.02, 0.05, ba.gx, ba.gy);
-  EXPECT_NEAR(ma * fa.x + mb * fb.x, 0.0, 1e-14);
-  EXPECT_NEAR(ma * fa.y + mb * fb.y, 0.0, 1e-14);
+TEST(Terms, ReynoldsStressByHand) {
+  const Sym2<double> Ra{0.1 / 1000, 0.02 / 1000, 0.05 / 1000}, Rb{0.12 / 1001, -0.01 / 1001, 0.04 / 1001};
+  const V2<double> s = reynolds_stress(Ra, Rb, 2.0, -1.0);
+  EXPECT_DOUBLE_EQ(s.x, (Ra.xx + Rb.xx) * 2.0 + (Ra.xy + Rb.xy) * -1.0);
+  EXPECT_DOUBLE_EQ(s.y, (Ra.xy + Rb.xy) * 2.0 + (Ra.yy + Rb.yy) * -1.0);
 }
 
 TEST(Terms, ArtificialViscosityOnlyWhenApproaching) {
-  const Kernel K(KernelType::Wendland, 0.014);
-  const Pair ab = make_pair(K, 0.01, 0.0);
-  const double eta = 0.01 * K.h * K.h;
-  const V2 apart = artificial_viscosity(0.02, 80, K.h, 0.1, 1000, 1000, ab.rx, ab.ry, ab.r2, eta, 0.5, 0, ab.gx, ab.gy);
-  EXPECT_EQ(apart.x, 0.0);
-  const V2 close = artificial_viscosity(0.02, 80, K.h, 0.1, 1000, 1000, ab.rx, ab.ry, ab.r2, eta, -0.5, 0, ab.gx, ab.gy);
-  EXPECT_GT(close.x, 0.0);  // a (at +x of b, moving toward it) is pushed back
+  EXPECT_EQ(artificial_viscosity(0.02 * 80 * 0.014, +0.005, 1000.0, 2e-4, 0.0), 0.0);  // moving apart
+  const double pi = artificial_viscosity(0.02 * 80 * 0.014, -0.005, 1000.0, 2e-4, 0.0);
+  EXPECT_DOUBLE_EQ(pi, 0.02 * 80 * 0.014 * 0.005 / (1000.0 * 2e-4));
+  EXPECT_GT(pi, 0.0);  // a gets -m_b Pi g: pushed back from b
 }
 
 TEST(Terms, ContinuityMixedForm) {
   // same phase: m_b u.gradW ; other phase: rho_a V_b u.gradW (eq. 12)
-  EXPECT_DOUBLE_EQ(continuity(true, 1000, 0.2, 850, 1, 0, 3, 0), 0.6);
-  EXPECT_DOUBLE_EQ(continuity(false, 1000, 0.17, 850, 1, 0, 3, 0), 1000 * (0.17 / 850) * 3);
+  EXPECT_DOUBLE_EQ(continuity(true, 0.2, 1000.0, 0.2 / 850, 3.0), 0.6);
+  EXPECT_DOUBLE_EQ(continuity(false, 0.17, 1000.0, 0.17 / 850, 3.0), 1000 * (0.17 / 850) * 3);
   // approaching neighbours compress: u_ab along grad_a W (which points from a to b)
   const Kernel K(KernelType::NewCubic, 0.013);
   const Pair ab = make_pair(K, 0.01, 0);
-  EXPECT_GT(continuity(true, 1000, 0.1, 1000, -1.0, 0, ab.gx, ab.gy), 0.0);
+  EXPECT_GT(continuity(true, 0.1, 1000.0, 1e-4, -1.0 * ab.gx), 0.0);
 }
 
 TEST(Terms, DensityDiffusionRelaxesTowardNeighbour) {
   const Kernel K(KernelType::Wendland, 0.014);
   const Pair ab = make_pair(K, 0.01, 0.004);
-  const double d = density_diffusion(0.1, K.h, 80, 1000, 1010, 1e-4, ab.rx, ab.ry, ab.r2, 0.01 * K.h * K.h, ab.gx, ab.gy);
-  EXPECT_GT(d, 0.0);  // a is lighter than b: its density rises
+  const double psi = density_diffusion(2 * 0.1 * K.h * 80, 1000.0, 1010.0, ab.rg, ab.r2 + 0.01 * K.h * K.h);
+  EXPECT_GT(psi * 1e-4, 0.0);   // a is lighter than b: a gets +psi V_b > 0, its density rises
+  EXPECT_LT(-psi * 1e-4, 0.0);  // and b's falls
 }
 
 TEST(Terms, WallForceRepelsAndClampsTension) {
   const Kernel K(KernelType::NewCubic, 0.013);
   const Pair ab = make_pair(K, 0.0, 0.01);  // fluid a above wall particle b
   const double eta = 0.01 * K.h * K.h;
-  const V2 f = wall_force(1e-4, 1000, 2000, 2100, 1e-3, false, ab.rx, ab.ry, ab.r2, eta, ab.gx, ab.gy, 0, 0, ab.gx, ab.gy);
+  const V2<double> f = wall_force(1e-4, 1000.0, 2000.0, 2100.0, 0.0, ab.rg, ab.r2 + eta, ab.gx, ab.gy, 0.0, 0.0, 0.0);
+  EXPECT_DOUBLE_EQ(f.y, -1e-4 / 1000 * (2000 + 2100) * ab.gy);
   EXPECT_GT(f.y, 0.0);
-  const V2 t = wall_force(1e-4, 1000, -500, -500, 1e-3, false, ab.rx, ab.ry, ab.r2, eta, ab.gx, ab.gy, 0, 0, ab.gx, ab.gy);
+  const V2<double> t = wall_force(1e-4, 1000.0, -500.0, -500.0, 0.0, ab.rg, ab.r2 + eta, ab.gx, ab.gy, 0.0, 0.0, 0.0);
   EXPECT_EQ(t.y, 0.0);  // tension does not pull fluid into the wall
   // no-slip drag opposes the sliding
-  const V2 s = wall_force(1e-4, 1000, 0, 0, 1e-3, true, ab.rx, ab.ry, ab.r2, eta, ab.gx, ab.gy, 0.2, 0, ab.gx, ab.gy);
+  const V2<double> s = wall_force(1e-4, 1000.0, 0.0, 0.0, 2e-3, ab.rg, ab.r2 + eta, ab.gx, ab.gy, 0.2, 0.0, 0.0);
   EXPECT_LT(s.x, 0.0);
+}
+
+TEST(Terms, WallPressureAverageCarriesTheHydrostaticAndTheBodysAcceleration) {
+  // fluid 0.1 m above the wall particle, p_f = 1000 Pa: the wall carries p_f + rho g 0.1
+  const double g = -9.81;
+  EXPECT_DOUBLE_EQ(wall_pressure_average(1000.0, 1000.0, 0.0, g, 0.0, 0.1, 1.0), 1000 + 1000 * 9.81 * 0.1);
+  // a body accelerating upward at 9.81 m/s^2 feels twice the hydrostatic increment (g - a)
+  EXPECT_DOUBLE_EQ(wall_pressure_average(1000.0, 1000.0, 0.0, g - 9.81, 0.0, 0.1, 1.0), 1000 + 2 * 1000 * 9.81 * 0.1);
+  // the mirror forms
+  EXPECT_EQ(wall_pressure(false, 1200.0, 1000.0, 0.0, g, 0.0, 0.1), 1200);
+  EXPECT_DOUBLE_EQ(wall_pressure(true, 1200.0, 1000.0, 0.0, g, 0.0, 0.1), 1200 + 1000 * 9.81 * 0.1);
 }
 
 TEST(Terms, EquationOfStateAndPorousDrag) {
   EXPECT_DOUBLE_EQ(pressure_eos(70, 1001, 1000), 4900);
   EXPECT_DOUBLE_EQ(pressure_eos(70, 1000, 1000), 0);
-  const V2 d = porous_drag(1e-6, 0.5, 1e-6, 0.5, 0.1, 0.0);
+  const V2<double> d = porous_drag(1e-6, 0.5, 1e-6, 0.5, 0.1, 0.0);
   // nu n / Kp u + Cf n^2 / sqrt(Kp) |u| u  =  0.5*0.1 + 0.5*0.25/1e-3*0.01
   EXPECT_NEAR(d.x, -(0.05 + 1.25), 1e-12);
   EXPECT_EQ(d.y, 0.0);

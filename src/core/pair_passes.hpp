@@ -1,0 +1,48 @@
+#pragma once
+// The pair passes: the one neighbour loop of the solver and the terms each pass applies to a
+// pair. The loop (the "pair driver") visits every fluid particle's listed pairs once, in the
+// fixed strip order of the cell grid (three rounds, the strips of a round in parallel; grid.hpp),
+// a vector of neighbours at a time: the minimum-image separation, the support test and the
+// kernel value and gradient are computed once a pair, and the pass applies the terms
+// (terms.hpp) to both particles: particle a's share summed in vector registers, each neighbour's
+// share added to its own sums lane by lane. A strip's pairs write only into that strip and its
+// two neighbours, and no round runs neighbouring strips at once, so no two threads write one
+// particle and every sum is added in one fixed order, whatever the number of threads.
+//
+// It is vectorised with Google Highway, compiled for several instruction sets (AVX-512, AVX2,
+// SSE4 and the one-lane scalar target) and chosen at run time (pair_simd_target names it); a
+// one-pair path is the scalar target. Results are the same with any number of threads; between
+// instruction sets the order of a's sum over its vector lanes differs, so the last bits may too.
+#include <cstdint>
+
+namespace boomsph {
+
+class System;
+
+/// What each pass needs besides the system: the flags of the model.
+struct DensityFlags {
+  bool correction = false;  // the correction matrix's moments (kernel_correction)
+  bool gradient = false;    // the velocity gradient (Smagorinsky)
+  bool kernel_sum = false;  // sum W V (free-surface rule)
+  bool diffusion = false;   // delta-SPH
+};
+
+/// Pass 1 into P.drho, P.wsum, P.cxx/cxy/cyy (the moments M, not yet inverted) and the
+/// scratch velocity gradient; those arrays must be zero. Returns the pairs within the support.
+long density_pass(System& S, const DensityFlags& f);
+/// Pass 2 into P.ax, P.ay (pair forces only; no gravity) and P.fx, P.fy (the reaction on solids);
+/// those arrays must be zero, and the scratch factors (vol, Q, tr, R/rho, mu) up to date.
+void force_pass(System& S);
+/// The Verlet scheme's pass: pass 1 (without correction matrix and velocity gradient) and pass 2
+/// at once.
+long fused_pass(System& S, const DensityFlags& f);
+/// The fluid around each solid particle, into scratch wnum, wden, wux, wuy (zero before):
+/// sum (p_f + rho_f (g - a_w).(r_w - r_f)) W, sum W, sum u_f W.
+void wall_sums_pass(System& S);
+/// The Shepard filter's sums over same-phase pairs, into scratch wnum (sum m W) and wden (sum V W).
+void shepard_pass(System& S);
+
+/// The instruction set the pair passes run (e.g. "AVX3", "AVX2", "SSE4", "EMU128").
+const char* pair_simd_target();
+
+}  // namespace boomsph

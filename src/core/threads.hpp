@@ -1,0 +1,34 @@
+#pragma once
+// How many OpenMP threads the steps use. Every pass gives the same bits with any number of
+// threads, so the number can change during a run without changing its result; the governor
+// uses that. On a machine whose cores are shared with other work (another run, a sweep's other
+// jobs, a user's compile), a thread that loses its core holds up every barrier of the step, and
+// T threads can be much slower than fewer. Now and then the governor times a few steps with one
+// thread less (or, after it dropped one, with one more) and keeps the faster; when the choice
+// stands it waits twice as long before it looks again, so on a quiet machine it costs well under
+// a percent.
+#include <chrono>
+
+namespace boomsph {
+
+class ThreadGovernor {
+public:
+  /// Use at most `max_threads` (<= 0: OpenMP's default).
+  void set_max(int max_threads) { max_ = max_threads; }
+  /// Call around every step.
+  void before_step();
+  void after_step();
+  int threads() const { return current_; }
+
+private:
+  enum class Phase { Start, Settled, TimeCurrent, TimeOther };
+  int max_ = 0, current_ = 0, other_ = 0;
+  Phase phase_ = Phase::Start;
+  long wait_ = 40, counter_ = 0;  // steps until the next look, and the steps of the current phase
+  static constexpr long kWindow = 30;
+  double sum_current_ = 0, sum_other_ = 0;
+  std::chrono::steady_clock::time_point t0_;
+  void use(int n);
+};
+
+}  // namespace boomsph

@@ -1,0 +1,183 @@
+// The pair passes on a lattice, against what the discrete operators must give: the divergence of
+// a uniform and of a linear flow, the gradient of a linear velocity and of a linear pressure;
+// and the pair forces of fluid, walls and a body summing to zero (momentum is conserved to
+// round-off), with any number of threads giving the same bits.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/passes.hpp"
+#include "core/rigid_body.hpp"
+#include "core/system.hpp"
+#include "core_util.hpp"
+
+namespace boomsph {
+namespace {
+
+// a lattice of 30 x 30 fluid particles, no walls, no gravity, the paper's kernel and correction
+std::unique_ptr<System> lattice_system(double dx, bool walls = false) {
+  Model m = testing::water_model(dx);
+  m.smagorinsky_cs = 0.12;
+  return testing::make_system(m, testing::lattice(30, 30, dx, walls), 0.5, 20.0);
+}
+
+// interior: at least two supports from the block's edges
+bool interior(const System& S, std::size_t i, double dx) {
+  const double e = 2.0 * S.K.support();
+  return S.P.is_fluid(i) && S.P.x[i] > e && S.P.x[i] < 30 * dx - e && S.P.y[i] > e && S.P.y[i] < 30 * dx - e;
+}
+
+TEST(Passes, ContinuityGivesNoDivergenceOfAUniformFlow) {
+  const double dx = 0.01;
+  auto S = lattice_system(dx);
+  for (std::size_t i = 0; i < S->P.size(); ++i) S->P.vx[i] = 0.3, S->P.vy[i] = -0.2;
+  neighbour_search(*S);
+  density_rates(*S);
+  for (std::size_t i = 0; i < S->P.size(); ++i) ASSERT_EQ(S->P.drho[i], 0.0) << i;
+}
+
+TEST(Passes, DivergenceAndGradientOfALinearFlow) {
+  // u = (alpha x, beta x): div u = alpha, du/dx = alpha, dv/dx = beta. The discrete sums are M
+  // times the true gradient (M the kernel's moment matrix, from the same pass), and with the
+  // correction L = M^-1 they are exact.
+  const double dx = 0.01, alpha = 0.7, beta = -0.4;
+  auto S = lattice_system(dx);
+  for (std::size_t i = 0; i < S->P.size(); ++i) S->P.vx[i] = alpha * S->P.x[i], S->P.vy[i] = beta * S->P.x[i];
+  neighbour_search(*S);
+  density_rates(*S);
+  int n = 0;
+  for (std::size_t i = 0; i < S->P.size(); ++i) {
+    if (!interior(*S, i, dx)) continue;
+    ++n;
+    // L = M^-1 on a uniform lattice is diagonal: M_xx = 1 / L_xx
+    const double mxx = 1.0 / S->P.cxx[i];
+    EXPECT_NEAR(S->P.cxy[i], 0.0, 1e-12);
+    EXPECT_NEAR(mxx, 1.0, 0.05) << "the kernel's moment is near one";
+    // d rho/dt = -rho div u, with the kernel's moment
+    EXPECT_NEAR(S->P.drho[i], -S->P.rho[i] * alpha * mxx, 1e-9 * S->P.rho[i] * alpha);
+    // the velocity gradient, corrected, is exact
+    EXPECT_NEAR(S->P.cxx[i] * S->scratch.gxx[i], alpha, 1e-9 * alpha);
+    EXPECT_NEAR(S->P.cxx[i] * S->scratch.gyx[i], beta, 1e-9 * std::abs(beta));
+    EXPECT_NEAR(S->scratch.gxy[i], 0.0, 1e-9);
+    EXPECT_NEAR(S->scratch.gyy[i], 0.0, 1e-9);
+  }
+  EXPECT_GT(n, 300);
+}
+
+TEST(Passes, CorrectedPressureGradientOfALinearPressureIsExact) {
+  // p = p0 + G (H - y): the acceleration is -grad p / rho = (0, G / rho), in the interior exactly
+  // with the kernel correction
+  const double dx = 0.01, p0 = 2000, G = 9810, H = 0.3;
+  auto S = lattice_system(dx);
+  neighbour_search(*S);
+  density_rates(*S);  // the correction matrix
+  for (std::size_t i = 0; i < S->P.size(); ++i) S->P.p[i] = p0 + G * (H - S->P.y[i]);
+  compute_rates(*S);
+  int n = 0;
+  for (std::size_t i = 0; i < S->P.size(); ++i) {
+    if (!interior(*S, i, dx)) continue;
+    ++n;
+    EXPECT_NEAR(S->P.ay[i], G / S->P.rho[i], 1e-9 * G / S->P.rho[i]);
+    EXPECT_NEAR(S->P.ax[i], 0.0, 1e-9 * G / S->P.rho[i]);
+  }
+  EXPECT_GT(n, 300);
+}
+
+class Plate : public RigidBody {
+public:
+  using RigidBody::RigidBody;
+};
+
+// fluid of two phases in a box of walls, with a body in it, in a disordered state
+std::unique_ptr<System> disordered_tank(Model::PressureForm form, Model::InterfaceTerm term, bool harmonic, bool av) {
+  const double dx = 0.01;
+  Model m = testing::water_model(dx);
+  m.phases.push_back({"oil", 850.0, 3e-2, PhaseRole::Oil});
+  m.pressure_form = form;
+  m.interface_term = term;
+  m.interface_viscosity = harmonic ? Model::InterfaceViscosity::Harmonic : Model::InterfaceViscosity::Sum;
+  m.artificial_viscosity = av ? 0.1 : 0.0;
+  m.smagorinsky_cs = 0.12;
+  Particles P = testing::lattice(24, 20, dx, true);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i)) continue;
+    P.x[i] += 0.2 * dx * u(rng), P.y[i] += 0.2 * dx * u(rng);
+    P.vx[i] = 0.3 * u(rng), P.vy[i] = 0.3 * u(rng);
+    if (P.y[i] > 0.12) P.phase[i] = 1, P.rho[i] = 850, P.mass[i] = 850 * dx * dx;
+    P.rho[i] *= 1.0 + 0.01 * u(rng);
+  }
+  // a body: a 4 x 4 block of particles in the middle
+  for (int j = 0; j < 4; ++j)
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t b = P.add(0, 0, 0, 0, 1000, 1000 * dx * dx, -1, Kind::Body, 0);
+      P.lx[b] = (k - 1.5) * dx, P.ly[b] = (j - 1.5) * dx;
+    }
+  for (std::size_t i = 0; i < P.size(); ++i) P.id[i] = static_cast<std::int32_t>(i);
+  auto S = testing::make_system(m, std::move(P), 0.3, 20.0);
+  auto body = std::make_unique<Plate>(0, "plate");
+  body->xc = 0.12, body->yc = 0.1, body->vx = 0.1;
+  Plate* b = body.get();
+  S->add_body(std::move(body));
+  b->place_particles(*S);
+  // remove nothing: overlapping fluid is fine for a momentum balance
+  return S;
+}
+
+void expect_momentum_conserved(System& S) {
+  neighbour_search(S);
+  density_rates(S);
+  update_pressure(S);
+  update_turbulence(S);
+  wall_pressures(S);
+  compute_rates(S);  // gravity is zero: the accelerations are the pair forces alone
+  double px = 0, py = 0, scale = 0;
+  for (std::size_t i = 0; i < S.P.size(); ++i) {
+    if (S.P.is_fluid(i)) {
+      px += S.P.mass[i] * S.P.ax[i], py += S.P.mass[i] * S.P.ay[i];
+      scale += S.P.mass[i] * std::hypot(S.P.ax[i], S.P.ay[i]);
+    } else {
+      px += S.P.fx[i], py += S.P.fy[i];  // the reactions on walls and body
+    }
+  }
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT(std::abs(px), 1e-12 * scale);
+  EXPECT_LT(std::abs(py), 1e-12 * scale);
+}
+
+TEST(Passes, PairForcesConserveMomentum) {
+  for (auto form : {Model::PressureForm::Paper, Model::PressureForm::Colagrossi})
+    for (auto term : {Model::InterfaceTerm::Paper, Model::InterfaceTerm::Difference})
+      for (bool harmonic : {false, true}) {
+        auto S = disordered_tank(form, term, harmonic, harmonic);
+        expect_momentum_conserved(*S);
+      }
+}
+
+TEST(Passes, SameBitsWithAnyNumberOfThreads) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    auto S = disordered_tank(Model::PressureForm::Paper, Model::InterfaceTerm::Paper, false, false);
+    neighbour_search(*S);
+    density_rates(*S);
+    update_pressure(*S);
+    update_turbulence(*S);
+    wall_pressures(*S);
+    compute_rates(*S);
+    std::vector<double> v = S->P.ax;
+    v.insert(v.end(), S->P.ay.begin(), S->P.ay.end());
+    v.insert(v.end(), S->P.drho.begin(), S->P.drho.end());
+    v.insert(v.end(), S->P.fx.begin(), S->P.fx.end());
+    return v;
+  };
+  const auto one = run(1), two = run(2), three = run(3);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, three);
+}
+
+}  // namespace
+}  // namespace boomsph
