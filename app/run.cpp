@@ -108,11 +108,11 @@ void write_csv(const std::string& dir, const Case& c, bool flume, const std::vec
   write_file_atomic(dir + "/timeseries.csv", s);
 }
 
-bool boom_done(const Simulation& sim) {
-  const Boom* b = sim.config().boom.enabled ? sim.boom() : nullptr;
-  if (!b) return false;
-  const double s = sim.config().boom.speed;
-  return (s > 0 && b->xc <= sim.config().boom.x_end) || (s < 0 && b->xc >= sim.config().boom.x_end);
+/// The run's verdict as it stands; a run that has not finished has none.
+Verdict run_verdict(const Simulation& sim, const OilTracker& oil, const std::string& status) {
+  Verdict v = oil.verdict(sim);
+  if (status != "finished") v.mark_unfinished(status);
+  return v;
 }
 
 json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& st, double wall, int threads,
@@ -147,6 +147,9 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
     j["oil_escaped_after_transient"] = oil.escaped_after_transient();
     j["oil_escaped_in_transient"] = oil.escaped_early();
     j["oil_mass_error"] = a.mass_error;
+    const Verdict v = run_verdict(sim, oil, status);
+    // "failed", "held" or "no_verdict" (no verdict also while the run has not finished)
+    j["verdict"] = verdict_key(v.kind);
     j["failed"] = oil.failed();
     j["failure_mode"] = oil.modes();
     j["failure_time"] = oil.failed() ? json(oil.failure_time()) : json(nullptr);
@@ -165,7 +168,7 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
       j["boom_y"] = b->yc;
       // the boom reached boom.x_end (false: time.end, a stop or a sinking boom ended the run
       // before the whole tow, so "held" is for a shorter tow); null for a boom that is not towed
-      j["tow_complete"] = c.boom.speed != 0 ? json(boom_done(sim)) : json(nullptr);
+      j["tow_complete"] = v.tow_complete >= 0 ? json(v.tow_complete == 1) : json(nullptr);
     }
   }
   return j;
@@ -207,7 +210,7 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
 
   if (st.output_index == 0) do_output();
   const double eps = 1e-9 * c.t_end;
-  while (sim.time() < c.t_end - eps && !boom_done(sim) && !oil.boom_lost()) {
+  while (sim.time() < c.t_end - eps && !boom_reached_end(sim) && !oil.boom_lost()) {
     if (c.max_steps > 0 && sim.steps() >= c.max_steps) break;
     const double cap = std::min(st.next_output, c.t_end) - sim.time();
     sim.step(cap > eps ? cap : 0);
@@ -256,17 +259,18 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
   write_file_atomic(dir + "/summary.json", j.dump(2) + "\n");
   finish_run_pictures(dir, sim, st.pvd);
   fmt::print("boomsph: finished at t = {:.4g} s ({} steps, {:.0f} s)", sim.time(), sim.steps(), wall());
-  if (flume) fmt::print(": {}", oil.outcome(oil.account(sim)));
-  if (flume && c.boom.enabled && c.boom.speed != 0 && !boom_done(sim) && !oil.boom_lost()) {
-    const bool by_end = sim.time() >= c.t_end - eps;  // else time.max_steps stopped it
-    if (const Boom* b = sim.boom())
-      fmt::print("\n  the tow is not complete: {} with the boom at x = {:.3g} m, before boom.x_end = {:.3g} m, so "
-                 "the verdict is for a shorter tow; {}",
-                 by_end ? fmt::format("time.end = {:.4g} s came", c.t_end)
-                        : fmt::format("time.max_steps = {} ended the run at t = {:.4g} s", c.max_steps, sim.time()),
-                 b->xc, c.boom.x_end,
-                 by_end ? fmt::format("continue it with: boomsph resume {} --end T", dir)
-                        : std::string("raise time.max_steps"));
+  if (flume) {
+    const Verdict v = run_verdict(sim, oil, "finished");
+    fmt::print(": {}", verdict_words(v));
+    if (const std::string tow = tow_words(v); !tow.empty()) {
+      fmt::print("\n  {}", tow);
+      if (!v.boom_lost) {
+        if (sim.time() >= c.t_end - eps)
+          fmt::print("; time.end = {:.4g} s ended it: continue it with: boomsph resume {} --end T", c.t_end, dir);
+        else  // time.max_steps stopped it
+          fmt::print("; time.max_steps = {} ended it at t = {:.4g} s: raise time.max_steps", c.max_steps, sim.time());
+      }
+    }
   }
   fmt::print("\n  results in {} (summary.json, timeseries.csv, report.html)\n", dir);
   return 0;
@@ -339,7 +343,7 @@ int resume_run(const std::string& dir, int threads_opt, bool progress, long stop
       if (end <= sim.time() * (1 + 1e-9))
         throw CaseError(fmt::format("--end {:.6g}: the run in {} is already at t = {:.6g} s; give a later time", end,
                                     dir, sim.time()));
-      if (boom_done(sim) || oil.boom_lost())
+      if (boom_reached_end(sim) || oil.boom_lost())
         throw CaseError(fmt::format("--end {:.6g}: the run in {} ended because its boom {} (t = {:.6g} s); a later "
                                     "time.end cannot continue it",
                                     end, dir, oil.boom_lost() ? "sank to the flume bottom" : "reached boom.x_end",
@@ -347,7 +351,7 @@ int resume_run(const std::string& dir, int threads_opt, bool progress, long stop
       rj["overrides"] = overrides;
       write_file_atomic(dir + "/run.json", rj.dump(2) + "\n");
     }
-    if (sim.time() >= c.t_end * (1 - 1e-9) || boom_done(sim) || oil.boom_lost()) {
+    if (sim.time() >= c.t_end * (1 - 1e-9) || boom_reached_end(sim) || oil.boom_lost()) {
       fmt::print(stderr, "boomsph: {} is already finished (t = {:.6g} s)\n", dir, sim.time());
       return 0;
     }

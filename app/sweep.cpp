@@ -240,7 +240,7 @@ int cmd_sweep(const SweepOpts& o, int threads_opt) {
     }
     int failed = 0, unstable = 0, other = 0;
     for (const auto& r : rows) {
-      failed += r.failed;
+      failed += r.failed();
       unstable += r.status == "unstable";
       other += r.status != "finished" && r.status != "unstable";
     }
@@ -263,22 +263,6 @@ int cmd_sweep(const SweepOpts& o, int threads_opt) {
 }
 
 // ---------- critical ----------
-
-json outcome_json(const RunOutcome& r, double value) {
-  json j;
-  j["value"] = value;
-  j["run"] = "runs/" + r.name;
-  j["status"] = r.status;
-  j["exit_status"] = r.exit_status;
-  j["verdict"] = r.verdict() > 0 ? "failed" : r.verdict() == 0 ? "contained" : "undecided";
-  j["verdict_words"] = r.verdict_words();
-  j["oil_reached_boom"] = r.contact;
-  j["tow_complete"] = r.tow_complete < 0 ? json(nullptr) : json(r.tow_complete == 1);
-  j["escaped_fraction"] = std::isfinite(r.escaped_fraction) ? json(r.escaped_fraction) : json(nullptr);
-  j["failure_mode"] = r.modes;
-  j["wall_seconds"] = std::isfinite(r.wall_seconds) ? json(r.wall_seconds) : json(nullptr);
-  return j;
-}
 
 int cmd_critical(const CriticalOpts& o, int threads_opt) {
   Case base;
@@ -331,7 +315,7 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
       done[r.values[0]] = {vals[i], r};
     }
   };
-  auto verdict = [&](double v) { return done.at(sweep_value_text(v)).second.verdict(); };
+  auto verdict = [&](double v) { return done.at(sweep_value_text(v)).second.sign(); };
   double lo = std::stod(sweep_value_text(o.lo)), hi = std::stod(sweep_value_text(o.hi));
   std::string note;
   bool converged = false, monotone = true;
@@ -382,8 +366,8 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
   const double crit = 0.5 * (lo + hi);
   j["critical_value"] = converged ? json(crit) : json(nullptr);
   if (done.count(sweep_value_text(lo)) && done.count(sweep_value_text(hi)))
-    j["bracket"] = json::array({outcome_json(done.at(sweep_value_text(lo)).second, lo),
-                                outcome_json(done.at(sweep_value_text(hi)).second, hi)});
+    j["bracket"] = json::array({critical_run_json(done.at(sweep_value_text(lo)).second, lo),
+                                critical_run_json(done.at(sweep_value_text(hi)).second, hi)});
   const double speed = o.param == "boom.speed" ? crit : base.boom.speed;
   const double fr = densimetric_froude(base, speed);
   j["froude"] = converged && std::isfinite(fr) ? json(fr) : json(nullptr);
@@ -400,7 +384,7 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
   std::vector<std::pair<double, RunOutcome>> all;
   for (const auto& [t, vr] : done) all.push_back(vr);
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [v, r] : all) runs.push_back(outcome_json(r, v));
+  for (const auto& [v, r] : all) runs.push_back(critical_run_json(r, v));
   j["runs"] = runs;
   try {
     write_file_atomic(o.out + "/critical.json", j.dump(2) + "\n");

@@ -54,10 +54,13 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
     if (only.empty() || std::find(only.begin(), only.end(), r.name) != only.end()) todo.push_back(&r);
   const std::vector<const PaperRun*> requested = todo;
   // load each case first: a bad --set fails before anything runs
-  std::map<std::string, double> threshold;  // failure.threshold, for reading a run that did not finish
+  // failure.threshold, for reading a run that did not finish, and boom.x_end, for the words about the tow
+  std::map<std::string, double> threshold, x_end;
   for (const auto* r : todo) {
     try {
-      threshold[r->name] = load_case(cases_dir + "/" + r->name + ".toml", sets).failure.threshold;
+      const Case c = load_case(cases_dir + "/" + r->name + ".toml", sets);
+      threshold[r->name] = c.failure.threshold;
+      x_end[r->name] = c.boom.x_end;
     } catch (const CaseError& e) {
       fmt::print(stderr, "boomsph: error: {}\n", e.what());
       return 2;
@@ -74,70 +77,26 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   for (std::size_t i = 0; i < todo.size(); ++i) status[todo[i]->name] = rcs[i];
   // the tables
   json pj = json::array();
-  std::string md = "# The paper's eight runs: Yang & Liu (2013) beside boomsph\n\n";
-  md += "| figure | run | paper | boomsph | failed at t (s) | escaped fraction | failure modes | agrees | wall time (s) |\n";
-  md += "|---|---|---|---|---|---|---|---|---|\n";
+  std::string md = "# The paper's eight runs: Yang & Liu (2013) beside boomsph\n\n" + paper_table_header();
   std::vector<PaperRunInfo> infos;
   for (const auto* r : requested) {
-    json j;
-    j["name"] = r->name;
-    j["figure"] = std::string("Figure ") + r->figure + " " + r->side;
-    j["caption"] = r->caption;
-    j["paper_outcome"] = r->paper_outcome;
-    j["paper_failed"] = r->paper_failed;
-    j["exit_status"] = status.count(r->name) ? status[r->name] : -1;
-    PaperRunInfo info;
-    info.name = r->name;
-    info.figure = r->figure;
-    info.side = r->side;
-    info.caption = r->caption;
-    info.paper_outcome = r->paper_outcome;
-    info.paper_failed = r->paper_failed;
-    info.run_dir = r->name;
     // the same reading of a run folder as sweep and critical: a run stopped by a signal (its summary
     // says "interrupted") has no result, and a finished one in which the oil never reached the
     // boom has no verdict
-    const RunOutcome o = read_run_outcome(out + "/" + r->name, j["exit_status"].get<int>(), threshold[r->name]);
-    auto finite_or = [](double v, double d) { return std::isfinite(v) ? v : d; };
-    if (o.status == "finished") {
-      std::string modes_s;
-      for (const auto& m : o.modes) modes_s += (modes_s.empty() ? "" : ", ") + m;
-      const int v = o.verdict();  // 1 failed, 0 contained, -1 no contact
-      const std::string ours = v == 1 ? "fails" : v == 0 ? "contained" : "no contact (the oil never reached the boom)";
-      const std::string agrees = v < 0 ? "no verdict" : o.failed == r->paper_failed ? "yes" : "**no**";
-      j["failed"] = o.failed;
-      j["oil_reached_boom"] = v >= 0;
-      j["failure_mode"] = o.modes;
-      j["oil_escaped_fraction"] = finite_or(o.escaped_fraction, 0.0);
-      j["failure_time"] = std::isfinite(o.failure_time) ? json(o.failure_time) : json(nullptr);
-      j["wall_seconds"] = finite_or(o.wall_seconds, 0.0);
-      j["agrees"] = v >= 0 ? json(o.failed == r->paper_failed) : json(nullptr);
-      info.failed = o.failed;
-      info.modes = o.modes;
-      info.escaped_fraction = finite_or(o.escaped_fraction, 0.0);
-      info.wall_seconds = finite_or(o.wall_seconds, 0.0);
-      info.our_outcome = v == 1 ? "fails (" + modes_s + ")" : v == 0 ? "contained" : "no contact: the oil never reached the boom";
-      const std::string when = o.failed && std::isfinite(o.failure_time) ? fmt::format("{:.2f}", o.failure_time) : "—";
-      md += fmt::format("| {} {} | {} | {} | {} | {} | {:.3f} | {} | {} | {:.0f} |\n", r->figure, r->side, r->name,
-                        r->paper_outcome, ours, when, info.escaped_fraction, modes_s.empty() ? "—" : modes_s, agrees,
-                        info.wall_seconds);
-    } else {
-      info.our_outcome = "did not finish";
-      const bool known = o.status != "missing";
-      if (known) j["status"] = o.status;
-      md += fmt::format("| {} {} | {} | {} | did not finish ({}exit {}, see {}.log) | | | | n/a | |\n", r->figure, r->side,
-                        r->name, r->paper_outcome, known ? o.status + ", " : std::string(), j["exit_status"].get<int>(),
-                        r->name);
-    }
-    pj.push_back(j);
-    infos.push_back(info);
+    const int rc = status.count(r->name) ? status[r->name] : -1;
+    const RunOutcome o = read_run_outcome(out + "/" + r->name, rc, threshold[r->name], x_end[r->name]);
+    PaperRow row = paper_row(*r, o);
+    row.json["exit_status"] = rc;
+    md += row.markdown;
+    pj.push_back(row.json);
+    infos.push_back(row.info);
   }
   md += "\nSettings: ";
   md += sets.empty() ? std::string("the paper's (cases/paper)") : fmt::format("cases/paper with --set {}", fmt::join(sets, " --set "));
   md += ". A run fails when more than failure.threshold (5%) of the released oil escapes after the initial transient,\n"
         "which starts when an oil particle first comes within failure.contact_distance (0.5 m) of the boom's face\n"
         "or, at the latest, when the face has passed where the oil was put; a run in which neither happens has no\n"
-        "verdict (\"no contact\").\n";
+        "verdict (the oil never reached the boom).\n";
   md += "Where boomsph differs from the paper, docs/paper.md discusses why.\n";
   write_file_atomic(out + "/paper.md", md);
   write_file_atomic(out + "/paper.json", json{{"runs", pj}, {"overrides", sets}}.dump(2) + "\n");

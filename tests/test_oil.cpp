@@ -14,7 +14,8 @@ namespace {
 
 // A short flume with the oil `sources` ([[slick]] and [inlet] tables) and a boom whose face is at
 // x0 - float_width / 2 = 1.85 m.
-Case contact_case(const std::string& sources, const std::string& failure_keys = "") {
+Case contact_case(const std::string& sources, const std::string& failure_keys = "",
+                  const std::vector<std::string>& extra = {}) {
   return parse_case(fmt::format(R"toml(
 [case]
 name = "contact"
@@ -44,7 +45,7 @@ skirt_length = 0.2
 {}
 )toml",
                                 failure_keys, sources),
-                    "contact.toml");
+                    "contact.toml", extra);
 }
 
 // A slick on the water from x = 0.5 m to x1.
@@ -86,23 +87,52 @@ TEST(OilContact, RuleAndSourceEdge) {
 }
 
 namespace {
-// The verdict line of a finished run, after one look at the initial state.
-std::string outcome_at_start(const std::string& sources) {
-  const Simulation sim(contact_case(sources));
+// The verdict of a finished run, after one look at the initial state.
+Verdict verdict_at_start(const std::string& sources, const std::vector<std::string>& sets = {}) {
+  const Simulation sim(contact_case(sources, "", sets));
   OilTracker oil(sim);
   oil.update(sim);
-  return oil.outcome(oil.account(sim));
+  return oil.verdict(sim);
 }
 }  // namespace
 
-TEST(OilOutcome, SaysHeldFailedOrNoVerdict) {
+TEST(OilVerdict, HeldFailedOrNoVerdict) {
   // oil 0.375 m in front of the face, none behind the boom: held
-  EXPECT_EQ(outcome_at_start(slick_to(1.5)),
-            "the boom held the oil: 0.0% of the released oil escaped (it fails beyond 5% after the initial transient)");
+  const Verdict held = verdict_at_start(slick_to(1.5));
+  EXPECT_EQ(held.kind, VerdictKind::Held);
+  EXPECT_TRUE(held.oil_reached_boom);
+  EXPECT_DOUBLE_EQ(held.escaped_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(held.threshold, 0.05);
+  EXPECT_EQ(held.tow_complete, 1);  // x0 = 2 m is already past the default boom.x_end = 3 m
+  EXPECT_TRUE(tow_words(held).empty());
+  EXPECT_EQ(verdict_at_start(slick_to(1.5), {"boom.speed=0"}).tow_complete, -1);  // a boom that is not towed
   // oil 0.675 m away and the face not past it: the boom has not met it
-  EXPECT_EQ(outcome_at_start(slick_to(1.2)).rfind("no verdict: the oil never reached the boom", 0), 0u);
+  const Verdict far = verdict_at_start(slick_to(1.2));
+  EXPECT_EQ(far.kind, VerdictKind::NoVerdict);
+  EXPECT_EQ(far.reason, NoVerdictReason::NoContact);
+  EXPECT_FALSE(far.oil_reached_boom);
+  EXPECT_EQ(verdict_words(far).rfind(kNoContactVerdict, 0), 0u) << verdict_words(far);
   // every oil particle behind the trailing edge, above the float's bottom (y = 0.5 m): all of it
   // crossed at once, over the float
-  EXPECT_EQ(outcome_at_start("[[slick]]\nphase = \"oil\"\nmin = [2.4, 0.6]\nmax = [2.8, 0.7]\n"),
-            "the boom failed at t = 0.00 s (splash over); 100.0% of the released oil escaped");
+  const Verdict lost = verdict_at_start("[[slick]]\nphase = \"oil\"\nmin = [2.4, 0.6]\nmax = [2.8, 0.7]\n");
+  EXPECT_EQ(lost.kind, VerdictKind::Failed);
+  EXPECT_DOUBLE_EQ(lost.failure_time, 0.0);
+  EXPECT_EQ(lost.modes, std::vector<std::string>{"splash_over"});
+  EXPECT_DOUBLE_EQ(lost.escaped_fraction, 1.0);
+  // three different verdicts, three different sentences
+  EXPECT_NE(verdict_words(held), verdict_words(far));
+  EXPECT_NE(verdict_words(held), verdict_words(lost));
+}
+
+// A towed boom: the tow is complete once the boom has reached boom.x_end, and the verdict says so.
+TEST(OilVerdict, TowCompleteOnceTheBoomReachesItsEnd) {
+  const Verdict cut = verdict_at_start(slick_to(1.5), {"boom.speed=0.5", "boom.x_end=1.0"});
+  EXPECT_EQ(cut.kind, VerdictKind::Held);
+  EXPECT_EQ(cut.tow_complete, 0);  // at x0 = 2 m, not yet at 1 m
+  EXPECT_DOUBLE_EQ(cut.boom_x, 2.0);
+  EXPECT_DOUBLE_EQ(cut.boom_x_end, 1.0);
+  EXPECT_NE(tow_words(cut), "");
+  const Verdict whole = verdict_at_start(slick_to(1.5), {"boom.speed=0.5", "boom.x_end=2.0"});
+  EXPECT_EQ(whole.tow_complete, 1);  // x_end = x0: already there
+  EXPECT_EQ(tow_words(whole), "");
 }

@@ -209,12 +209,12 @@ std::vector<PaperRunInfo> paper_runs(const std::string& dir) {
     p.name = r.name, p.figure = r.fig, p.side = r.side, p.paper_outcome = r.paper;
     p.paper_failed = r.paper_failed;
     p.caption = std::string("caption of ") + r.name;
-    p.failed = r.failed;
-    p.escaped_fraction = r.failed ? 0.12 : 0.01;
-    if (r.failed) p.modes = {"drainage"};
+    p.verdict.kind = r.failed ? VerdictKind::Failed : VerdictKind::Held;
+    p.verdict.oil_reached_boom = true;
+    p.verdict.escaped_fraction = r.failed ? 0.12 : 0.01;
+    if (r.failed) p.verdict.modes = {"drainage"}, p.verdict.failure_time = 9.5;
     p.wall_seconds = 100;
     p.run_dir = std::string("runs/") + r.name;
-    p.our_outcome = r.failed ? "failed" : "held";
     fake_flume_run(dir + "/" + p.run_dir, r.failed);
     write_run_report(dir + "/" + p.run_dir);
     v.push_back(p);
@@ -226,24 +226,30 @@ std::vector<PaperRunInfo> paper_runs(const std::string& dir) {
 
 TEST(Verdict, InWords) {
   const double thr = 0.05;
-  EXPECT_EQ(failure_verdict(R"({"failed": true, "failure_time": 12.34, "failure_mode": ["drainage"],
+  const std::string failed = failure_verdict(R"({"failed": true, "failure_time": 12.34, "failure_mode": ["drainage"],
                                 "oil_escaped_fraction": 0.081, "oil_released": 1})",
-                            thr),
-            "The boom failed at t = 12.3 s by drainage; 8.1 % of the released oil escaped.");
-  EXPECT_EQ(failure_verdict(R"({"failed": false, "oil_escaped_fraction": 0.012, "oil_released": 1})", thr),
-            "The boom held: 1.2 % escaped, below the 5 % threshold.");
+                                             thr);
+  EXPECT_EQ(failed.rfind("The boom failed at t = 12.34 s by drainage; 8.1% of the released oil escaped", 0), 0u) << failed;
+  const std::string held = failure_verdict(R"({"failed": false, "oil_escaped_fraction": 0.012, "oil_released": 1})", thr);
+  EXPECT_EQ(held.rfind("The boom held the oil: 1.2% of the released oil escaped", 0), 0u) << held;
+  EXPECT_NE(held.find("5%"), std::string::npos) << held;
   const std::string two = failure_verdict(
       R"({"failed": true, "failure_time": 3, "failure_mode": ["splash_over", "critical_accumulation"],
           "oil_escaped_fraction": 0.3})",
       thr);
   EXPECT_NE(two.find("by splash-over and critical accumulation"), std::string::npos) << two;
-  // escaped during the transient only: held, and says why
+  // escaped during the transient mostly: held, and says how much of it in the transient
   const std::string tr = failure_verdict(
-      R"({"failed": false, "oil_escaped_fraction": 0.09, "oil_released": 1.0, "oil_escaped_after_transient": 0.01,
-          "transient_end": 2.5})",
+      R"({"failed": false, "oil_escaped_fraction": 0.09, "oil_released": 1.0, "oil_escaped_in_transient": 0.08,
+          "oil_escaped_after_transient": 0.01, "transient_end": 2.5})",
       thr);
-  EXPECT_EQ(tr.rfind("The boom held: 1.0 % escaped after the initial transient", 0), 0u) << tr;
-  EXPECT_NE(tr.find("9.0 %"), std::string::npos) << tr;
+  EXPECT_EQ(tr.rfind("The boom held the oil: 9.0% of the released oil escaped, 8.0% during the initial transient", 0), 0u)
+      << tr;
+  EXPECT_NE(tr.find("t = 2.50 s"), std::string::npos) << tr;
+  // the oil never reached the boom: no verdict, whatever escaped (here: nothing)
+  const std::string none = failure_verdict(
+      R"({"failed": false, "oil_escaped_fraction": 0.0, "oil_released": 0.5, "transient_end": null})", thr);
+  EXPECT_EQ(none.rfind("No verdict: the oil never reached the boom", 0), 0u) << none;
   EXPECT_EQ(failure_verdict(R"({"particles": 10})", thr), "");
   EXPECT_EQ(failure_verdict("not json", thr), "");
   EXPECT_EQ(failure_mode_words({"entrainment", "drainage", "planing"}), "entrainment, drainage and planing");
@@ -259,7 +265,7 @@ TEST(Report, EveryReferencedFileExists) {
   int refs = 0;
   EXPECT_TRUE(missing_references(td.path + "/report.html", &refs).empty());
   EXPECT_GE(refs, 5);  // picture links, animation, case.toml, run.json, summary.json, timeseries.csv
-  EXPECT_NE(html.find("The boom failed at t = 12.3 s by drainage and critical accumulation; 8.1 % of the released oil escaped."),
+  EXPECT_NE(html.find("The boom failed at t = 12.34 s by drainage and critical accumulation; 8.1% of the released oil escaped."),
             std::string::npos);
   EXPECT_NE(html.find("boom.speed=0.7"), std::string::npos);         // the overrides
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);  // pictures embedded

@@ -78,18 +78,18 @@ TEST(Sweep, FinishedRunOutcome) {
       R"({"status":"finished","oil_escaped_fraction":0.12,"failed":true,"failure_mode":["drainage","entrainment"],
           "failure_time":7.5,"wall_seconds":42.0,"transient_end":3.0,"tow_complete":false})");
   const RunOutcome o = read_run_outcome(t.path + "/r", 0, 0.05);
-  EXPECT_EQ(o.tow_complete, 0);
+  EXPECT_EQ(o.verdict.tow_complete, 0);
   put(t.path + "/whole/summary.json", R"({"status":"finished","oil_escaped_fraction":0,"tow_complete":true})");
-  EXPECT_EQ(read_run_outcome(t.path + "/whole", 0, 0.05).tow_complete, 1);
+  EXPECT_EQ(read_run_outcome(t.path + "/whole", 0, 0.05).verdict.tow_complete, 1);
   put(t.path + "/old/summary.json", R"({"status":"finished","oil_escaped_fraction":0})");  // before the key
-  EXPECT_EQ(read_run_outcome(t.path + "/old", 0, 0.05).tow_complete, -1);
+  EXPECT_EQ(read_run_outcome(t.path + "/old", 0, 0.05).verdict.tow_complete, -1);
   EXPECT_EQ(o.status, "finished");
-  EXPECT_DOUBLE_EQ(o.escaped_fraction, 0.12);
-  EXPECT_TRUE(o.failed);
-  EXPECT_EQ(o.verdict(), 1);
-  EXPECT_EQ(o.modes.size(), 2u);
+  EXPECT_DOUBLE_EQ(o.verdict.escaped_fraction, 0.12);
+  EXPECT_TRUE(o.failed());
+  EXPECT_EQ(o.sign(), 1);
+  EXPECT_EQ(o.verdict.modes.size(), 2u);
   EXPECT_DOUBLE_EQ(o.wall_seconds, 42.0);
-  EXPECT_DOUBLE_EQ(o.failure_time, 7.5);
+  EXPECT_DOUBLE_EQ(o.verdict.failure_time, 7.5);
 }
 
 TEST(Sweep, NoVerdictWhereTheOilNeverReachedTheBoom) {
@@ -99,12 +99,14 @@ TEST(Sweep, NoVerdictWhereTheOilNeverReachedTheBoom) {
   put(t.path + "/near/summary.json",
       R"({"status":"finished","oil_escaped_fraction":0.01,"failed":false,"failure_mode":[],"transient_end":4.5})");
   const RunOutcome far = read_run_outcome(t.path + "/far", 0, 0.05), near = read_run_outcome(t.path + "/near", 0, 0.05);
-  EXPECT_FALSE(far.contact);
-  EXPECT_EQ(far.verdict(), -1);
+  EXPECT_FALSE(far.verdict.oil_reached_boom);
+  EXPECT_EQ(far.sign(), -1);
+  EXPECT_EQ(far.verdict.kind, VerdictKind::NoVerdict);
   EXPECT_NE(far.verdict_words().find("never reached"), std::string::npos);
-  EXPECT_TRUE(near.contact);
-  EXPECT_EQ(near.verdict(), 0);
-  EXPECT_EQ(near.verdict_words(), "contained");
+  EXPECT_TRUE(near.verdict.oil_reached_boom);
+  EXPECT_EQ(near.sign(), 0);
+  EXPECT_EQ(near.verdict.kind, VerdictKind::Held);
+  EXPECT_EQ(near.verdict_words(), verdict_words(near.verdict));
 }
 
 TEST(Sweep, UnstableRunTakesTheLastRow) {
@@ -115,15 +117,16 @@ TEST(Sweep, UnstableRunTakesTheLastRow) {
   put(t.path + "/b/timeseries.csv", head + "0,0,0,0,10,1,0,1,0,0,0\n1,5,0,0,10,1,0,0.99,0.01,0.01,0\n");
   const RunOutcome a = read_run_outcome(t.path + "/a", 3, 0.05), b = read_run_outcome(t.path + "/b", 3, 0.05);
   EXPECT_EQ(a.status, "unstable");
-  EXPECT_DOUBLE_EQ(a.escaped_fraction, 0.1);
-  EXPECT_TRUE(a.failed);
-  EXPECT_EQ(a.verdict(), 1);  // oil had escaped: counts as failed
+  EXPECT_DOUBLE_EQ(a.verdict.escaped_fraction, 0.1);
+  EXPECT_TRUE(a.failed());
+  EXPECT_EQ(a.sign(), 1);  // oil had escaped: counts as failed
   EXPECT_EQ(b.status, "unstable");
-  EXPECT_FALSE(b.failed);
-  EXPECT_EQ(b.verdict(), -1);  // unstable before the oil escaped: no verdict
+  EXPECT_FALSE(b.failed());
+  EXPECT_EQ(b.sign(), -1);  // unstable before the oil escaped: no verdict
+  EXPECT_EQ(b.verdict.reason, NoVerdictReason::UnstableEarly);
   const RunOutcome m = read_run_outcome(t.path + "/none", -1, 0.05);
   EXPECT_EQ(m.status, "missing");
-  EXPECT_EQ(m.verdict(), -1);
+  EXPECT_EQ(m.sign(), -1);
   EXPECT_EQ(read_run_outcome(t.path + "/a", 143, 0.05).status, "interrupted");
 }
 
@@ -133,25 +136,29 @@ TEST(Sweep, CsvHasOneRowARunAndQuotes) {
   a.values = {"1", "a,b"};
   a.status = "finished";
   a.exit_status = 0;
-  a.escaped_fraction = 0.25;
-  a.failed = true;
-  a.modes = {"drainage", "planing"};
+  a.verdict.kind = VerdictKind::Failed;
+  a.verdict.escaped_fraction = 0.25;
+  a.verdict.modes = {"drainage", "planing"};
+  a.verdict.oil_reached_boom = true;
+  a.verdict.tow_complete = 0;
   a.wall_seconds = 3;
-  a.tow_complete = 0;
   RunOutcome b;
   b.name = "x_2";
   b.values = {"2", "c"};
   b.status = "unstable";
   b.exit_status = 3;
+  b.verdict.status = "unstable";
+  b.verdict.reason = NoVerdictReason::UnstableEarly;
   const std::string csv = sweep_csv({{"a.x", {"1", "2"}}, {"b.y", {"a,b", "c"}}}, {a, b});
   std::stringstream ss(csv);
   std::string l0, l1, l2, l3;
   std::getline(ss, l0), std::getline(ss, l1), std::getline(ss, l2);
   EXPECT_FALSE(std::getline(ss, l3));
   EXPECT_EQ(l0, "run,a.x,b.y,status,exit_status,escaped_fraction,failed,oil_reached_boom,failure_modes,failure_time,"
-                "wall_seconds,tow_complete");
-  EXPECT_EQ(l1, "x_1,1,\"a,b\",finished,0,0.250000,true,true,drainage;planing,,3.0,false");
-  EXPECT_EQ(l2, "x_2,2,c,unstable,3,,,,,,,");
+                "wall_seconds,tow_complete,verdict,verdict_words");
+  // the verdict's words are quoted where they hold a comma
+  EXPECT_EQ(l1.rfind("x_1,1,\"a,b\",finished,0,0.250000,true,true,drainage;planing,,3.0,false,failed,", 0), 0u) << l1;
+  EXPECT_EQ(l2.rfind("x_2,2,c,unstable,3,,,,,,,,no_verdict,", 0), 0u) << l2;
 }
 
 TEST(Sweep, EnvelopePicture) {
@@ -162,9 +169,9 @@ TEST(Sweep, EnvelopePicture) {
     RunOutcome r;
     r.values = v;
     r.status = v[0] == "0.5" && v[1] == "10" ? "unstable" : "finished";
-    r.escaped_fraction = v[0] == "0.7" ? 0.3 : 0.0;
-    r.failed = v[0] == "0.7";
-    if (r.failed) r.modes = {"drainage"};
+    r.verdict.escaped_fraction = v[0] == "0.7" ? 0.3 : 0.0;
+    r.verdict.kind = v[0] == "0.7" ? VerdictKind::Failed : VerdictKind::Held;
+    if (r.failed()) r.verdict.modes = {"drainage"};
     runs.push_back(r);
   }
   write_envelope_png(keys, runs, 0.05, "test\n--set a.b=1", t.path + "/e.png");

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace tu {
 
@@ -32,6 +33,50 @@ inline std::string slurp(const std::string& p) {
 inline void put(const std::string& p, const std::string& text) {
   std::filesystem::create_directories(std::filesystem::path(p).parent_path());
   std::ofstream(p, std::ios::binary) << text;
+}
+
+/// The fields of one CSV line: commas split them, a quoted field may hold commas and "" quotes.
+inline std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
+      else if (ch == '"') quoted = false;
+      else out.back() += ch;
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      out.emplace_back();
+    } else {
+      out.back() += ch;
+    }
+  }
+  return out;
+}
+
+/// The cells of a Markdown table row "| a | b |", trimmed.
+inline std::vector<std::string> md_cells(const std::string& row) {
+  std::vector<std::string> out;
+  std::stringstream ss(row);
+  std::string cell;
+  std::getline(ss, cell, '|');  // before the first '|'
+  while (std::getline(ss, cell, '|')) {
+    const auto a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+    out.push_back(a == std::string::npos ? std::string() : cell.substr(a, b - a + 1));
+  }
+  return out;
+}
+
+/// The line of `text` whose Markdown cells include `cell` exactly (empty if none).
+inline std::string md_row_with(const std::string& text, const std::string& cell) {
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line))
+    for (const auto& c : md_cells(line))
+      if (c == cell) return line;
+  return {};
 }
 
 }  // namespace tu

@@ -11,7 +11,10 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "io/output.hpp"
+#include "post/report.hpp"
 
 #include "test_util.hpp"
 
@@ -122,13 +125,19 @@ TEST(Run, SaysWhenTheTowIsNotComplete) {
   ASSERT_EQ(run("run " + src("cases/paper/fig4-light.toml") + " --out " + whole + kFlume + " --set boom.x_end=8.95",
                 whole + ".log"), 0);
   const std::string log_cut = slurp(cut + ".log"), log_whole = slurp(whole + ".log");
-  EXPECT_NE(log_cut.find("the tow is not complete: time.end = 0.4 s came with the boom at x = "), std::string::npos)
+  // the line after the verdict is the tow's words of the verdict summary.json records, and names
+  // what ended the run and how to continue it
+  const auto v_cut = boomsph::read_run_verdict(cut), v_whole = boomsph::read_run_verdict(whole);
+  ASSERT_TRUE(v_cut && v_whole);
+  EXPECT_EQ(v_cut->tow_complete, 0);
+  EXPECT_EQ(v_whole->tow_complete, 1);
+  ASSERT_NE(boomsph::tow_words(*v_cut), "");
+  EXPECT_NE(log_cut.find("\n  " + boomsph::tow_words(*v_cut) + "; time.end = 0.4 s ended it"), std::string::npos)
       << log_cut;
   EXPECT_NE(log_cut.find("boomsph resume " + cut + " --end T"), std::string::npos) << log_cut;
   EXPECT_EQ(log_whole.find("the tow is not complete"), std::string::npos) << log_whole;
-  EXPECT_NE(slurp(cut + "/summary.json").find("\"tow_complete\": false"), std::string::npos);
-  const std::string sw = slurp(whole + "/summary.json");
-  EXPECT_NE(sw.find("\"tow_complete\": true"), std::string::npos) << sw;
+  EXPECT_EQ(nlohmann::json::parse(slurp(cut + "/summary.json"))["tow_complete"], false);
+  EXPECT_EQ(nlohmann::json::parse(slurp(whole + "/summary.json"))["tow_complete"], true);
   fs::remove_all(cut);
   fs::remove_all(whole);
   fs::remove(cut + ".log");
@@ -247,8 +256,16 @@ TEST(Run, PaperCommandWritesItsTables) {
     EXPECT_TRUE(fs::exists(d + "/" + f)) << f;
   const std::string md = slurp(d + "/paper.md");
   // the paper's outcome, ours (a 0.2 s run: the boom has not met the oil) and no failure time
-  EXPECT_NE(md.find("| 5 left | fig5-u03 | contained | no contact (the oil never reached the boom) | — |"), std::string::npos)
-      << md;
+  const auto cells = tu::md_cells(tu::md_row_with(md, "fig5-u03"));
+  ASSERT_EQ(cells.size(), 9u) << md;
+  EXPECT_EQ(cells[0], "5 left");
+  EXPECT_EQ(cells[2], "contained");
+  const auto v = boomsph::read_run_verdict(d + "/fig5-u03");
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->kind, boomsph::VerdictKind::NoVerdict);
+  EXPECT_EQ(cells[3], boomsph::verdict_sentences(*v));
+  EXPECT_EQ(cells[4], "—");
+  EXPECT_EQ(cells[7], "no verdict");
   EXPECT_NE(md.find("| boomsph | failed at t (s) |"), std::string::npos) << md;
   EXPECT_NE(md.find("fig6-plus30"), std::string::npos);
   // run again with the same settings: the finished runs are kept, not run again

@@ -169,8 +169,22 @@ TEST(Sweep, PaperTableSaysAStoppedRunDidNotFinish) {
   EXPECT_NE(rc, 0) << slurp(log);
   EXPECT_NE(slurp(d + "/fig6-plus30/summary.json").find("\"interrupted\""), std::string::npos);
   const std::string md = slurp(d + "/paper.md");
-  EXPECT_NE(md.find("| fig6-plus30 | fails (planing) | did not finish (interrupted, exit "), std::string::npos) << md;
-  EXPECT_EQ(md.find("| contained |"), std::string::npos) << md;
+  const auto cells = tu::md_cells(tu::md_row_with(md, "fig6-plus30"));
+  ASSERT_EQ(cells.size(), 9u) << md;
+  EXPECT_EQ(cells[2], "fails (planing)");
+  EXPECT_EQ(cells[7], "n/a") << md;
+  const auto pj = nlohmann::json::parse(slurp(d + "/paper.json"));
+  ASSERT_EQ(pj["runs"].size(), 1u);
+  const auto& run = pj["runs"][0];
+  EXPECT_EQ(run["status"], "interrupted");
+  EXPECT_EQ(run["verdict"], "no_verdict");
+  EXPECT_FALSE(run.contains("failed"));  // no verdict read into it
+  // paper.md's cell says what paper.json's words say (their first letter in upper case)
+  std::string words = run["verdict_words"].get<std::string>();
+  ASSERT_FALSE(words.empty());
+  words[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(words[0])));
+  EXPECT_EQ(cells[3].rfind(words, 0), 0u) << cells[3];
+  EXPECT_NE(cells[3].find("status interrupted"), std::string::npos) << cells[3];
   fs::remove_all(d);
   fs::remove(log);
 }

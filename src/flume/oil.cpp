@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <fmt/format.h>
-
 namespace boomsph {
 
 const char* failure_mode_name(FailureMode m) {
@@ -157,20 +155,40 @@ std::vector<std::string> OilTracker::modes() const {
   return out;
 }
 
-std::string OilTracker::outcome(const OilAccount& a) const {
-  const std::string lost = fmt::format("{:.1f}% of the released oil escaped", 100.0 * a.escaped_fraction);
+bool boom_reached_end(const Simulation& sim) {
+  const Case& c = sim.config();
+  const Boom* b = c.boom.enabled ? sim.boom() : nullptr;
+  if (!b) return false;
+  const double s = c.boom.speed;
+  return (s > 0 && b->xc <= c.boom.x_end) || (s < 0 && b->xc >= c.boom.x_end);
+}
+
+Verdict OilTracker::verdict(const Simulation& sim) const {
+  const Case& c = sim.config();
+  const OilAccount a = account(sim);
+  Verdict v;
+  v.threshold = threshold_;
+  v.escaped_fraction = a.escaped_fraction;
+  if (a.released > 0) v.escaped_in_transient = escaped_early_ / a.released;
+  if (transient_end() >= 0) v.transient_end = transient_end();
+  v.oil_reached_boom = t_contact_ >= 0;
+  v.boom_lost = boom_lost_;
   if (failed()) {
-    std::string m;
-    for (const auto& s : modes()) {
-      if (!m.empty()) m += ", ";
-      for (char ch : s) m += ch == '_' ? ' ' : ch;
-    }
-    return fmt::format("the boom failed at t = {:.2f} s ({}); {}", failure_time_, m.empty() ? "mode not named" : m, lost);
+    v.kind = VerdictKind::Failed;
+    v.failure_time = failure_time_;
+    v.modes = modes();
+  } else {
+    v.kind = v.oil_reached_boom ? VerdictKind::Held : VerdictKind::NoVerdict;
+    v.reason = NoVerdictReason::NoContact;
   }
-  if (t_contact_ < 0)
-    return std::string(kNoContactVerdict) + "; " + lost;
-  return fmt::format("the boom held the oil: {} (it fails beyond {:.3g}% after the initial transient)", lost,
-                     100.0 * threshold_);
+  if (const Boom* b = active_ ? sim.boom() : nullptr) {
+    v.boom_x = b->xc;
+    if (c.boom.speed != 0) {
+      v.tow_complete = boom_reached_end(sim) ? 1 : 0;
+      v.boom_x_end = c.boom.x_end;
+    }
+  }
+  return v;
 }
 
 void OilTracker::save(ArchiveWriter& w) const {

@@ -9,6 +9,7 @@
 #include "core/archive.hpp"
 #include "flume/boom.hpp"
 #include "flume/simulation.hpp"
+#include "flume/verdict.hpp"
 
 namespace boomsph {
 
@@ -16,10 +17,8 @@ enum class FailureMode { Entrainment = 0, Drainage, CriticalAccumulation, Splash
 constexpr int kFailureModes = 5;
 const char* failure_mode_name(FailureMode m);
 
-/// The verdict of a finished run in which the boom never met the oil (the run's final line,
-/// boomsph critical's report and critical.json say it in these words).
-inline constexpr const char* kNoContactVerdict =
-    "no verdict: the oil never reached the boom (raise time.end or start the boom nearer)";
+/// The towed boom has reached boom.x_end (the run ends there); false for a boom that is not towed.
+bool boom_reached_end(const Simulation& sim);
 
 /// The boom has met the oil (the forgiven transient starts there), for an oil particle at x_oil
 /// that has not passed the boom's trailing edge: it is within contact_distance of the float's
@@ -56,9 +55,10 @@ public:
   /// Modes that account for at least 10% of the classified escaped oil, largest first.
   std::vector<std::string> modes() const;
   bool failed() const { return failure_time_ >= 0; }
-  /// The verdict in words, for the line a finished run prints: "the boom failed at t = 7.10 s
-  /// (drainage); 89.4% of the released oil escaped", "the boom held the oil: …" or "no verdict: …".
-  std::string outcome(const OilAccount& a) const;
+  /// The verdict as the run stands now: failed (when, how), held, or no verdict (the oil never
+  /// reached the boom), with the escaped fractions and whether the tow is complete. The run's last
+  /// lines, summary.json and report.html all say this one (flume/verdict.hpp words it).
+  Verdict verdict(const Simulation& sim) const;
   /// Failure by submergence: the boom's top stayed more than failure.submergence below the
   /// still waterline for failure.submergence_time (from the time it went under), or the boom
   /// sank to the flume bottom.

@@ -1,6 +1,12 @@
 #include "post/paper.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 namespace boomsph {
+
+using json = nlohmann::json;
 
 const std::vector<PaperRun>& paper_runs() {
   static const std::vector<PaperRun> runs = {
@@ -38,6 +44,62 @@ std::string paper_figure_caption(const std::string& figure) {
     return "Oil spill containment without (left) and with (right) wave effects, heavy oil, skirt angle 0°, boom "
            "velocity 0.5 m/s.";
   return "";
+}
+
+std::string paper_table_header() {
+  return "| figure | run | paper | boomsph | failed at t (s) | escaped fraction | failure modes | agrees | wall time (s) |\n"
+         "|---|---|---|---|---|---|---|---|---|\n";
+}
+
+PaperRow paper_row(const PaperRun& r, const RunOutcome& o) {
+  PaperRow row;
+  const Verdict& v = o.verdict;
+  json& j = row.json;
+  j["name"] = r.name;
+  j["figure"] = std::string("Figure ") + r.figure + " " + r.side;
+  j["caption"] = r.caption;
+  j["paper_outcome"] = r.paper_outcome;
+  j["paper_failed"] = r.paper_failed;
+  j["exit_status"] = o.exit_status;
+  // "failed", "held" or "no_verdict" (also for a run that did not finish), as in its summary.json
+  j["verdict"] = verdict_key(v.kind);
+  j["verdict_words"] = verdict_words(v);
+  PaperRunInfo& info = row.info;
+  info.name = r.name;
+  info.figure = r.figure;
+  info.side = r.side;
+  info.caption = r.caption;
+  info.paper_outcome = r.paper_outcome;
+  info.paper_failed = r.paper_failed;
+  info.run_dir = r.name;
+  info.verdict = v;
+  auto finite_or = [](double x, double d) { return std::isfinite(x) ? x : d; };
+  if (o.status == "finished") {
+    const bool decided = v.kind != VerdictKind::NoVerdict;
+    j["failed"] = v.failed();
+    j["oil_reached_boom"] = v.oil_reached_boom;
+    j["failure_mode"] = v.modes;
+    j["oil_escaped_fraction"] = finite_or(v.escaped_fraction, 0.0);
+    j["failure_time"] = v.failed() && std::isfinite(v.failure_time) ? json(v.failure_time) : json(nullptr);
+    j["tow_complete"] = v.tow_complete < 0 ? json(nullptr) : json(v.tow_complete == 1);
+    j["wall_seconds"] = finite_or(o.wall_seconds, 0.0);
+    j["agrees"] = decided ? json(v.failed() == r.paper_failed) : json(nullptr);
+    info.wall_seconds = finite_or(o.wall_seconds, 0.0);
+    const std::string when = v.failed() && std::isfinite(v.failure_time) ? fmt::format("{:.2f}", v.failure_time) : "—";
+    const std::string modes = failure_mode_words(v.modes);
+    row.markdown = fmt::format("| {} {} | {} | {} | {} | {} | {:.3f} | {} | {} | {:.0f} |\n", r.figure, r.side, r.name,
+                               r.paper_outcome, verdict_sentences(v), when, finite_or(v.escaped_fraction, 0.0),
+                               modes.empty() ? "—" : modes, !decided ? "no verdict" : v.failed() == r.paper_failed ? "yes" : "**no**",
+                               info.wall_seconds);
+  } else {
+    const bool known = o.status != "missing";
+    if (known) j["status"] = o.status;
+    row.markdown = fmt::format("| {} {} | {} | {} | {} | | | | n/a | |\n", r.figure, r.side, r.name, r.paper_outcome,
+                               as_sentence(fmt::format("{} ({}exit {}; see {}.log)", verdict_words(v),
+                                                       known ? "status " + o.status + ", " : std::string(),
+                                                       o.exit_status, r.name)));
+  }
+  return row;
 }
 
 }  // namespace boomsph

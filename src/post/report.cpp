@@ -16,6 +16,7 @@
 #include "io/case_file.hpp"
 #include "core/errors.hpp"
 #include "io/output.hpp"
+#include "io/summary.hpp"
 #include "post/paper.hpp"
 #include "post/render.hpp"
 
@@ -38,25 +39,6 @@ std::string html_escape(const std::string& s) {
     }
   }
   return o;
-}
-
-std::string failure_mode_words(const std::vector<std::string>& modes) {
-  std::vector<std::string> w;
-  for (const auto& m : modes) {
-    if (m == "critical_accumulation") w.push_back("critical accumulation");
-    else if (m == "splash_over") w.push_back("splash-over");
-    else {
-      std::string s = m;
-      std::replace(s.begin(), s.end(), '_', ' ');
-      w.push_back(s);
-    }
-  }
-  std::string out;
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    if (i > 0) out += i + 1 == w.size() ? " and " : ", ";
-    out += w[i];
-  }
-  return out;
 }
 
 namespace {
@@ -161,7 +143,9 @@ const std::map<std::string, std::string>& summary_labels() {
       {"oil_escaped_fraction", "Escaped fraction"},
       {"oil_escaped_after_transient", "Escaped after the transient (m² per m)"},
       {"oil_mass_error", "Oil mass error (relative)"},
+      {"verdict", "Verdict"},
       {"failed", "Boom failed"},
+      {"tow_complete", "Tow complete (the boom reached boom.x_end)"},
       {"failure_mode", "Failure modes"},
       {"failure_time", "Failure time (s)"},
       {"transient_end", "End of the initial transient (s)"},
@@ -181,6 +165,7 @@ h1{margin:.6em 0 .1em}h2{border-bottom:2px solid #ddd;padding-bottom:.15em;margi
 .verdict{font-size:1.25em;padding:.7em 1em;border-radius:6px;margin:1em 0;border-left:8px solid}
 .verdict.failed{background:#fde8e6;border-color:#b2182b}.verdict.held{background:#e6f3ea;border-color:#1b7837}
 .verdict.none{background:#eef1f5;border-color:#6b7a8f}
+.verdict p{margin:0}.verdict p.tow{font-size:.8em;margin-top:.35em}
 nav a{margin-right:1em}
 table{border-collapse:collapse;margin:.4em 0}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left;vertical-align:top}
 th{background:#f3f3f3}table.inner td{border:none;padding:0 .8em 0 0}
@@ -193,7 +178,7 @@ pre{background:#f7f7f7;border:1px solid #ddd;padding:.6em;overflow-x:auto;font-s
 .note{background:#fff8e1;border-left:4px solid #e69f00;padding:.3em .7em;margin:.3em 0}
 footer{margin-top:2em;color:#777;font-size:.85em}
 .pair{display:grid;grid-template-columns:1fr 1fr;gap:1.2em}.panel{border:1px solid #ddd;border-radius:6px;padding:.6em .9em}
-.agree{color:#1b7837;font-weight:bold}.differ{color:#b2182b;font-weight:bold}
+.agree{color:#1b7837;font-weight:bold}.differ{color:#b2182b;font-weight:bold}.noverdict{color:#6b7a8f;font-weight:bold}
 .caption{font-style:italic;color:#444}
 @media (max-width:900px){.pair{grid-template-columns:1fr}}
 )";
@@ -344,62 +329,40 @@ std::string parameters_html(const Case& c, const json& summary) {
 
 }  // namespace
 
-std::string failure_verdict(const std::string& summary_text, double threshold) {
-  const json j = json::parse(summary_text, nullptr, false);
-  if (!j.is_object() || !j.contains("failed") || !j["failed"].is_boolean()) return "";
-  const bool failed = j["failed"].get<bool>();
-  const double ef = jnum(j, "oil_escaped_fraction");
-  const double released = jnum(j, "oil_released");
-  const double ft = jnum(j, "failure_time");
-  const auto modes = jstrings(j, "failure_mode");
-  std::string v;
-  if (failed) {
-    v = "The boom failed";
-    if (std::isfinite(ft)) v += fmt::format(" at t = {:.1f} s", ft);
-    if (!modes.empty()) v += " by " + failure_mode_words(modes);
-    v += std::isfinite(ef) ? fmt::format("; {:.1f} % of the released oil escaped.", 100 * ef) : std::string(".");
-  } else if (std::isfinite(released) && released <= 0) {
-    v = "No oil was released, so the boom had nothing to contain.";
-  } else if (!std::isfinite(ef) || ef < threshold) {
-    v = fmt::format("The boom held: {:.1f} % escaped, below the {:g} % threshold.", std::isfinite(ef) ? 100 * ef : 0.0,
-                    100 * threshold);
-  } else {
-    const double late = jnum(j, "oil_escaped_after_transient");
-    const double te = jnum(j, "transient_end");
-    v = "The boom held: ";
-    if (std::isfinite(late) && std::isfinite(released) && released > 0)
-      v += fmt::format("{:.1f} % escaped after the initial transient, below the {:g} % threshold", 100 * late / released,
-                       100 * threshold);
-    else
-      v += fmt::format("the oil escaped after the initial transient stayed below the {:g} % threshold", 100 * threshold);
-    v += fmt::format(" ({:.1f} % escaped in all, most of it during the transient", 100 * ef);
-    if (std::isfinite(te)) v += fmt::format(" before t = {:.1f} s", te);
-    v += ").";
-  }
-  const std::string status = j.value("status", std::string("finished"));
-  if (status != "finished")
-    v += fmt::format(" The run is {} (t = {} s), so this may change.", status, num(jnum(j, "simulated_time"), 4));
-  return v;
+std::string verdict_sentences(const Verdict& v) {
+  std::string s = as_sentence(verdict_words(v));
+  if (const std::string tow = tow_words(v); !tow.empty()) s += " " + as_sentence(tow);
+  return s;
 }
 
-std::string run_verdict(const std::string& dir) {
-  const std::string s = read_file_or_empty(dir + "/summary.json");
-  if (s.empty()) return "";
-  double thr = 0.05;
+std::string failure_verdict(const std::string& summary_text, double threshold) {
+  const auto v = read_verdict(json::parse(summary_text, nullptr, false), threshold);
+  return v ? verdict_sentences(*v) : std::string();
+}
+
+std::optional<Verdict> read_run_verdict(const std::string& dir) {
+  const json s = json::parse(read_file_or_empty(dir + "/summary.json"), nullptr, false);
+  double thr = 0.05, x_end = Verdict::kUnknown;
   try {
     std::vector<std::string> sets;
     const json rj = json::parse(read_file_or_empty(dir + "/run.json"), nullptr, false);
     if (rj.is_object()) sets = rj.value("overrides", std::vector<std::string>{});
-    thr = load_case(dir + "/case.toml", sets).failure.threshold;
+    const Case c = load_case(dir + "/case.toml", sets);
+    thr = c.failure.threshold;
+    x_end = c.boom.x_end;
   } catch (const std::exception&) {
-    // keep the default threshold
+    // keep the default threshold; the tow's words go without boom.x_end
   }
-  return failure_verdict(s, thr);
+  return read_verdict(s, thr, x_end);
+}
+
+std::string run_verdict(const std::string& dir) {
+  const auto v = read_run_verdict(dir);
+  return v ? verdict_sentences(*v) : std::string();
 }
 
 void write_run_report(const std::string& dir, const std::vector<std::string>& extra_notes) {
-  const std::string summary_text = read_file_or_empty(dir + "/summary.json");
-  const json summary = json::parse(summary_text, nullptr, false);
+  const json summary = json::parse(read_file_or_empty(dir + "/summary.json"), nullptr, false);
   const json rj = json::parse(read_file_or_empty(dir + "/run.json"), nullptr, false);
   std::vector<std::string> overrides;
   if (rj.is_object() && rj.contains("overrides") && rj["overrides"].is_array())
@@ -437,16 +400,24 @@ void write_run_report(const std::string& dir, const std::vector<std::string>& ex
   h += "</header>\n";
 
   // verdict
-  const std::string verdict = failure_verdict(summary_text, threshold);
+  const auto verdict = read_verdict(summary, threshold, have_case ? c.boom.x_end : Verdict::kUnknown);
   if (!summary.is_object()) {
     h += "<section class=\"verdict none\">This run has no summary.json yet: it has not finished.</section>\n";
-  } else if (verdict.empty()) {
+  } else if (!verdict) {
     h += fmt::format("<section class=\"verdict none\">This case has no boom, so there is no failure verdict. "
                      "It ran to t = {} s in {} s of wall time.</section>\n",
                      num(jnum(summary, "simulated_time"), 4), num(jnum(summary, "wall_seconds"), 3));
   } else {
-    const bool failed = summary.value("failed", false);
-    h += fmt::format("<section class=\"verdict {}\">{}</section>\n", failed ? "failed" : "held", html_escape(verdict));
+    const Verdict& v = *verdict;
+    // red for failed, green for held, grey for no verdict; a second line when the tow is not complete
+    h += fmt::format("<section class=\"verdict {}\" data-verdict=\"{}\"{}>\n<p class=\"verdict-line\">{}</p>\n",
+                     v.failed() ? "failed" : v.held() ? "held" : "none", verdict_key(v.kind),
+                     v.tow_complete < 0 ? std::string()
+                                        : fmt::format(" data-tow-complete=\"{}\"", v.tow_complete ? "true" : "false"),
+                     html_escape(as_sentence(verdict_words(v))));
+    if (const std::string tow = tow_words(v); !tow.empty())
+      h += fmt::format("<p class=\"tow\">{}</p>\n", html_escape(as_sentence(tow)));
+    h += "</section>\n";
   }
 
   const auto pics_all = read_picture_index(dir);
@@ -472,9 +443,9 @@ void write_run_report(const std::string& dir, const std::vector<std::string>& ex
     // the table in a fixed, readable order, then any other keys
     static const char* order[] = {"status", "particles", "fluid_particles", "steps", "simulated_time", "wall_seconds",
                                   "particle_steps_per_second", "threads", "oil_released", "oil_contained",
-                                  "oil_escaped", "oil_escaped_fraction", "oil_escaped_after_transient", "failed",
+                                  "oil_escaped", "oil_escaped_fraction", "oil_escaped_after_transient", "verdict", "failed",
                                   "failure_mode", "failure_time", "transient_end", "escaped_volume_by_mode",
-                                  "oil_mass_error", "boom_mass", "boom_draft", "boom_x", "boom_y", "dx", "h", "kernel",
+                                  "oil_mass_error", "tow_complete", "boom_mass", "boom_draft", "boom_x", "boom_y", "dx", "h", "kernel",
                                   "sound_speed", "snapshots", "phase_seconds", "case", "case_file", "version"};
     std::vector<std::string> shown;
     auto show = [&](const std::string& k) {
@@ -578,6 +549,14 @@ std::string figure_key(std::string f) {
   return o.empty() ? f : o;
 }
 
+// whether our verdict is the paper's; a run without a verdict neither agrees nor differs
+std::string agreement_html(const PaperRunInfo& r, bool long_form) {
+  if (r.verdict.kind == VerdictKind::NoVerdict) return "<span class=\"noverdict\">no verdict</span>";
+  if (r.verdict.failed() == r.paper_failed)
+    return long_form ? "<span class=\"agree\">agrees with the paper</span>" : "<span class=\"agree\">agrees</span>";
+  return long_form ? "<span class=\"differ\">differs from the paper</span>" : "<span class=\"differ\">differs</span>";
+}
+
 std::string panel_html(const std::string& dir, const PaperRunInfo& r) {
   const std::string run = r.run_dir.empty() ? r.name : r.run_dir;
   const std::string report = run + "/report.html";
@@ -601,16 +580,15 @@ std::string panel_html(const std::string& dir, const PaperRunInfo& r) {
   } else {
     s += "<p>(no picture)</p>\n";
   }
-  const bool pf = r.paper_failed;
-  s += "<table>\n";
+  const Verdict& v = r.verdict;
+  s += fmt::format("<table data-verdict=\"{}\">\n", verdict_key(v.kind));
   s += row("Paper", html_escape(r.paper_outcome));
-  s += row("Ours", html_escape(r.our_outcome));
-  s += row("Escaped", pct(r.escaped_fraction));
-  s += row("Failed", r.failed ? "yes" : "no");
-  s += row("Modes", r.modes.empty() ? "(none)" : html_escape(failure_mode_words(r.modes)));
+  s += row("Ours", html_escape(verdict_sentences(v)));
+  s += row("Escaped", pct(v.escaped_fraction));
+  s += row("Failed", v.failed() ? "yes" : v.held() ? "no" : "no verdict");
+  s += row("Modes", v.modes.empty() ? "(none)" : html_escape(failure_mode_words(v.modes)));
   s += row("Wall time", duration(r.wall_seconds));
-  s += row("Agreement", pf == r.failed ? "<span class=\"agree\">agrees with the paper</span>"
-                                       : "<span class=\"differ\">differs from the paper</span>");
+  s += row("Agreement", agreement_html(r, true));
   s += "</table>\n";
   s += have_report ? fmt::format("<p><a href=\"{}\">Full report of {}</a></p>\n", url_path(report), html_escape(r.name))
                    : "<p>(no report.html for this run)</p>\n";
@@ -638,17 +616,18 @@ void write_paper_index(const std::string& dir, const std::vector<PaperRunInfo>& 
     return a->side < b->side;  // "left" before "right"
   });
   for (const auto* r : sorted) {
-    const bool agree = r->paper_failed == r->failed;
+    const Verdict& v = r->verdict;
     const std::string run = r->run_dir.empty() ? r->name : r->run_dir;
     const std::string report = run + "/report.html";
     const std::string name = is_file(dir + "/" + report)
                                  ? fmt::format("<a href=\"{}\">{}</a>", url_path(report), html_escape(r->name))
                                  : html_escape(r->name);
-    h += fmt::format("<tr><td>{} {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                     html_escape(figure_key(r->figure)), html_escape(r->side), name, html_escape(r->paper_outcome),
-                     html_escape(r->our_outcome), pct(r->escaped_fraction),
-                     r->modes.empty() ? "—" : html_escape(failure_mode_words(r->modes)), duration(r->wall_seconds),
-                     agree ? "<span class=\"agree\">agrees</span>" : "<span class=\"differ\">differs</span>");
+    h += fmt::format("<tr data-run=\"{}\" data-verdict=\"{}\"><td>{} {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+                     "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                     html_escape(r->name), verdict_key(v.kind), html_escape(figure_key(r->figure)), html_escape(r->side),
+                     name, html_escape(r->paper_outcome), html_escape(verdict_sentences(v)), pct(v.escaped_fraction),
+                     v.modes.empty() ? "—" : html_escape(failure_mode_words(v.modes)), duration(r->wall_seconds),
+                     agreement_html(*r, false));
   }
   h += "</table>\n";
 

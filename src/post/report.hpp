@@ -1,8 +1,11 @@
 #pragma once
 // report.html for one run, and index.html for the paper's eight runs. Both are plain HTML
 // with inline CSS, no script and nothing fetched from outside the folder they are in.
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "flume/verdict.hpp"
 
 namespace boomsph {
 
@@ -14,11 +17,8 @@ struct PaperRunInfo {
   std::string caption;        // this panel's caption, e.g. "light oil, skirt 10°, 0.7 m/s"
   std::string paper_outcome;  // what the paper reports
   bool paper_failed = false;  // the paper's verdict
-  std::string our_outcome;    // what our run gave, in words
   std::string run_dir;        // relative to dir
-  double escaped_fraction = 0;
-  bool failed = false;
-  std::vector<std::string> modes;
+  Verdict verdict;            // ours (no verdict for a run that did not finish)
   double wall_seconds = 0;
 };
 
@@ -29,14 +29,22 @@ struct PaperRunInfo {
 /// Throws IoError if the report cannot be written.
 void write_run_report(const std::string& dir, const std::vector<std::string>& notes = {});
 
-/// The failure verdict in words from a run's summary.json, e.g.
-/// "The boom failed at t = 12.3 s by drainage; 8.1 % of the released oil escaped." or
-/// "The boom held: 1.2 % escaped, below the 5 % threshold." `threshold` is the case's
-/// failure.threshold. Empty for a run without a boom (no oil accounting in the summary).
+/// The verdict as sentences (verdict_words, and tow_words when the tow is not complete), e.g.
+/// "The boom failed at t = 12.34 s by drainage; 8.1% of the released oil escaped." The run's
+/// report, the paper's index and paper.md say it in these words.
+std::string verdict_sentences(const Verdict& v);
+
+/// The verdict in words from a run's summary.json (verdict_sentences of read_verdict).
+/// `threshold` is the case's failure.threshold. Empty for a run without a boom (no oil
+/// accounting in the summary).
 std::string failure_verdict(const std::string& summary_json_text, double threshold);
 
-/// The verdict for the run in DIR (reads summary.json and the case's threshold); empty if
-/// the run has no boom or no summary.
+/// The verdict of the run in DIR, from summary.json and the case (its threshold and boom.x_end);
+/// nullopt if the run has no boom or no summary.
+std::optional<Verdict> read_run_verdict(const std::string& dir);
+
+/// The verdict for the run in DIR in words (verdict_sentences); empty if the run has no boom or
+/// no summary.
 std::string run_verdict(const std::string& dir);
 
 /// Write DIR/index.html: the runs arranged as in the paper's Figures 4-7 (left and right),
@@ -47,8 +55,5 @@ void write_paper_index(const std::string& dir, const std::vector<PaperRunInfo>& 
 
 /// Escape &, <, >, " and ' for HTML text and attribute values.
 std::string html_escape(const std::string& s);
-
-/// "drainage", "critical accumulation", "splash-over", ... from the summary's mode names.
-std::string failure_mode_words(const std::vector<std::string>& modes);
 
 }  // namespace boomsph

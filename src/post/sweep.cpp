@@ -1,8 +1,6 @@
 // Sweeps: the grid, one run's outcome, sweep.csv, the failure-envelope picture, draft and Froude number.
 #include "post/sweep.hpp"
 
-#include "flume/oil.hpp"
-
 #include <cairo.h>
 #include <fmt/format.h>
 
@@ -20,6 +18,7 @@
 #include "core/errors.hpp"
 #include "io/json_file.hpp"
 #include "io/output.hpp"
+#include "io/summary.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -134,40 +133,34 @@ std::string sweep_run_name(const std::vector<std::string>& keys, const std::vect
   return s.empty() ? std::string("run") : s;
 }
 
-int RunOutcome::verdict() const {
-  if (status == "finished") return failed ? 1 : contact ? 0 : -1;
-  if (status == "unstable" && failed) return 1;
+int RunOutcome::sign() const {
+  switch (verdict.kind) {
+    case VerdictKind::Failed: return 1;
+    case VerdictKind::Held: return 0;
+    case VerdictKind::NoVerdict: break;
+  }
   return -1;
 }
 
-std::string RunOutcome::verdict_words() const {
-  switch (verdict()) {
-    case 1: return status == "unstable" ? "failed (unstable after the oil escaped)" : "failed";
-    case 0: return "contained";
-    default: break;
-  }
-  if (status == "finished") return kNoContactVerdict;
-  if (status == "unstable") return "no verdict: unstable before the oil escaped";
-  return "no verdict: " + status;
+std::string RunOutcome::verdict_words() const { return boomsph::verdict_words(verdict); }
+
+bool RunOutcome::known() const {
+  return status == "finished" || (status == "unstable" && std::isfinite(verdict.escaped_fraction));
 }
 
-RunOutcome read_run_outcome(const std::string& dir, int exit_status, double threshold) {
+RunOutcome read_run_outcome(const std::string& dir, int exit_status, double threshold, double boom_x_end) {
   RunOutcome o;
   o.name = fs::path(dir).filename().string();
   o.exit_status = exit_status;
+  o.verdict.threshold = threshold;
   const auto summary = read_json_file(dir + "/summary.json");
   const bool have = summary && summary->is_object();
   const json s = have ? *summary : json::object();
   if (have && s.value("status", "") == "finished" && exit_status <= 0) {
     o.status = "finished";
     if (o.exit_status < 0) o.exit_status = 0;
-    o.escaped_fraction = s.value("oil_escaped_fraction", o.escaped_fraction);
-    o.failed = s.value("failed", false);
-    o.modes = s.value("failure_mode", std::vector<std::string>{});
     o.wall_seconds = s.value("wall_seconds", o.wall_seconds);
-    if (s.contains("failure_time") && s["failure_time"].is_number()) o.failure_time = s["failure_time"].get<double>();
-    o.contact = !s.contains("transient_end") || !s["transient_end"].is_null();
-    if (s.contains("tow_complete") && s["tow_complete"].is_boolean()) o.tow_complete = s["tow_complete"].get<bool>() ? 1 : 0;
+    if (const auto v = read_verdict(s, threshold, boom_x_end)) o.verdict = *v;
     return o;
   }
   if (exit_status == 3) o.status = "unstable";
@@ -184,6 +177,7 @@ RunOutcome read_run_outcome(const std::string& dir, int exit_status, double thre
     }
   }
   // the last row of the time series tells how much oil had escaped when the run stopped
+  double ef = std::numeric_limits<double>::quiet_NaN();
   std::ifstream csv(dir + "/timeseries.csv");
   std::string head, line, last;
   if (std::getline(csv, head)) {
@@ -201,14 +195,43 @@ RunOutcome read_run_outcome(const std::string& dir, int exit_status, double thre
       for (int i = 0; i <= col && std::getline(ls, f, ','); ++i) {
       }
       try {
-        o.escaped_fraction = std::stod(f);
+        ef = std::stod(f);
       } catch (const std::exception&) {
       }
     }
   }
-  o.failed = std::isfinite(o.escaped_fraction) && o.escaped_fraction > threshold;
-  o.contact = o.failed || (have && s.contains("transient_end") && !s["transient_end"].is_null());
+  Verdict& v = o.verdict;
+  v.escaped_fraction = ef;
+  v.status = o.status;
+  const bool lost = std::isfinite(ef) && ef > threshold;
+  v.oil_reached_boom = lost || (have && s.contains("transient_end") && !s["transient_end"].is_null());
+  if (o.status == "unstable") {
+    // the boom had lost the oil before the run broke down: failed; else no verdict
+    v.kind = lost ? VerdictKind::Failed : VerdictKind::NoVerdict;
+    v.reason = NoVerdictReason::UnstableEarly;
+  } else {
+    v.mark_unfinished(o.status);
+  }
   return o;
+}
+
+json critical_run_json(const RunOutcome& r, double value) {
+  const Verdict& v = r.verdict;
+  json j;
+  j["value"] = value;
+  j["run"] = "runs/" + r.name;
+  j["status"] = r.status;
+  j["exit_status"] = r.exit_status;
+  j["verdict"] = r.sign() > 0 ? "failed" : r.sign() == 0 ? "contained" : "undecided";
+  j["run_verdict"] = verdict_key(v.kind);
+  j["verdict_words"] = r.verdict_words();
+  j["oil_reached_boom"] = v.oil_reached_boom;
+  j["tow_complete"] = v.tow_complete < 0 ? json(nullptr) : json(v.tow_complete == 1);
+  j["escaped_fraction"] = std::isfinite(v.escaped_fraction) ? json(v.escaped_fraction) : json(nullptr);
+  j["failure_time"] = v.failed() && std::isfinite(v.failure_time) ? json(v.failure_time) : json(nullptr);
+  j["failure_mode"] = v.modes;
+  j["wall_seconds"] = std::isfinite(r.wall_seconds) ? json(r.wall_seconds) : json(nullptr);
+  return j;
 }
 
 std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOutcome>& runs) {
@@ -218,23 +241,25 @@ std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOut
     s += csv_field(k.key);
   }
   s += ",status,exit_status,escaped_fraction,failed,oil_reached_boom,failure_modes,failure_time,wall_seconds,"
-       "tow_complete\n";
+       "tow_complete,verdict,verdict_words\n";
   for (const auto& r : runs) {
+    const Verdict& v = r.verdict;
     s += csv_field(r.name);
     for (std::size_t i = 0; i < keys.size(); ++i) {
       s += ',';
       s += i < r.values.size() ? csv_field(r.values[i]) : std::string();
     }
     std::string modes;
-    for (const auto& m : r.modes) {
+    for (const auto& m : v.modes) {
       if (!modes.empty()) modes += ';';
       modes += m;
     }
-    const bool known = r.status == "finished" || (r.status == "unstable" && std::isfinite(r.escaped_fraction));
-    s += fmt::format(",{},{},{},{},{},{},{},{},{}\n", r.status, r.exit_status, num(r.escaped_fraction, "{:.6f}"),
-                     known ? (r.failed ? "true" : "false") : "", known ? (r.contact ? "true" : "false") : "",
-                     csv_field(modes), num(r.failure_time, "{:.4g}"), num(r.wall_seconds, "{:.1f}"),
-                     r.tow_complete < 0 ? "" : r.tow_complete ? "true" : "false");
+    const bool known = r.known();
+    s += fmt::format(",{},{},{},{},{},{},{},{},{},{},{}\n", r.status, r.exit_status, num(v.escaped_fraction, "{:.6f}"),
+                     known ? (v.failed() ? "true" : "false") : "", known ? (v.oil_reached_boom ? "true" : "false") : "",
+                     csv_field(modes), v.failed() ? num(v.failure_time, "{:.4g}") : std::string(),
+                     num(r.wall_seconds, "{:.1f}"), v.tow_complete < 0 ? "" : v.tow_complete ? "true" : "false",
+                     verdict_key(v.kind), csv_field(r.verdict_words()));
   }
   return s;
 }
@@ -328,7 +353,8 @@ void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunO
       auto it = at.find({kx.values[static_cast<std::size_t>(i)], ky.values[static_cast<std::size_t>(j)]});
       const RunOutcome* r = it == at.end() ? nullptr : it->second;
       double cr_ = 0.85, cg = 0.85, cb = 0.85;  // grey: no result
-      if (r && std::isfinite(r->escaped_fraction)) fraction_colour(r->escaped_fraction, threshold, cr_, cg, cb);
+      const double ef = r ? r->verdict.escaped_fraction : std::numeric_limits<double>::quiet_NaN();
+      if (std::isfinite(ef)) fraction_colour(ef, threshold, cr_, cg, cb);
       cairo_set_source_rgb(cr, cr_, cg, cb);
       cairo_rectangle(cr, x, y, cw, ch);
       cairo_fill(cr);
@@ -339,29 +365,29 @@ void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunO
       std::string mark;
       if (!r || r->status == "missing") mark = "—";
       else if (r->status == "finished") {
-        if (r->failed) {
-          for (const auto& m : r->modes) mark += mode_letter(m);
+        if (r->failed()) {
+          for (const auto& m : r->verdict.modes) mark += mode_letter(m);
           if (mark.empty()) mark = "F";
         } else {
-          mark = r->contact ? "ok" : "n/c";
+          mark = r->verdict.held() ? "ok" : "n/c";
         }
       } else if (r->status == "unstable") {
-        mark = r->failed ? "F×" : "×";
+        mark = r->failed() ? "F×" : "×";
       } else {
         mark = "…";
       }
-      const bool failed = r && r->failed;
+      const bool failed = r && r->failed();
       cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
                              failed ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
       cairo_set_font_size(cr, std::min(16.0, ch * 0.4));
       const double ink = (cr_ + cg + cb) / 3 < 0.45 ? 1.0 : 0.0;  // white on dark cells
       cairo_set_source_rgb(cr, ink, ink, ink);
-      const bool pct = r && std::isfinite(r->escaped_fraction);
+      const bool pct = std::isfinite(ef);
       text_at(cr, mark, x + cw / 2.0, y + ch / 2.0 - (pct ? ch * 0.12 : 0.0));
       if (pct) {
         cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
         cairo_set_font_size(cr, std::min(11.0, ch * 0.28));
-        text_at(cr, fmt::format("{:.1f}%", 100 * r->escaped_fraction), x + cw / 2.0, y + ch * 0.72);
+        text_at(cr, fmt::format("{:.1f}%", 100 * ef), x + cw / 2.0, y + ch * 0.72);
       }
       cairo_set_source_rgb(cr, 0, 0, 0);
       if (failed) {  // failed cells get a heavy frame
@@ -402,7 +428,7 @@ void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunO
   for (int k = 0; k <= 4; ++k)
     text_at(cr, fmt::format("{:.0f}%", 100 * threshold * k), bx + bw * k / 4.0, by + 24);
   text_at(cr, "escaped fraction of the released oil (threshold: yellow)", bx, by + 42, 0.0);
-  text_at(cr, "ok contained · n/c the oil never reached the boom · E entrainment · D drainage · C critical accumulation · S splash-over · P planing · U submergence (the boom sank)", bx,
+  text_at(cr, "ok held · n/c the oil never reached the boom · E entrainment · D drainage · C critical accumulation · S splash-over · P planing · U submergence (the boom sank)", bx,
           by + 62, 0.0);
   text_at(cr, "× unstable run (F×: oil had escaped) · … stopped · — no result · heavy frame: failed", bx, by + 80, 0.0);
   cairo_surface_flush(surf);

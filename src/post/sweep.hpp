@@ -5,6 +5,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
+#include "flume/verdict.hpp"
+
 namespace boomsph {
 
 struct Case;
@@ -34,27 +38,33 @@ struct RunOutcome {
   // "finished", "unstable" (exit 3), "interrupted", "error" (another non-zero exit) or "missing"
   std::string status = "missing";
   int exit_status = -1;
-  double escaped_fraction = std::numeric_limits<double>::quiet_NaN();
-  bool failed = false;              // the run's verdict (for an unstable run: escaped fraction above the threshold)
-  std::vector<std::string> modes;
   double wall_seconds = std::numeric_limits<double>::quiet_NaN();
-  double failure_time = std::numeric_limits<double>::quiet_NaN();
-  /// The oil reached the boom (summary.json's transient_end is set); a run where it never did
-  /// says nothing about containment.
-  bool contact = true;
-  /// summary.json's tow_complete: 1 the boom reached boom.x_end, 0 the run ended before (a
-  /// "contained" verdict is then for a shorter tow), -1 unknown (no summary, or no towed boom)
-  int tow_complete = -1;
-  /// For bisection: +1 failed, 0 contained, -1 undecided (unstable without escape, the oil never
-  /// reached the boom, or no result)
-  int verdict() const;
-  /// "failed", "contained", or why there is no verdict
+  /// The run's verdict: summary.json's for a finished run; for an unstable one, failed when more
+  /// than the threshold had escaped at its last output, else none; none for the rest.
+  Verdict verdict;
+
+  bool failed() const { return verdict.failed(); }
+  /// For bisection: +1 failed, 0 held, -1 no verdict (the oil never reached the boom, unstable
+  /// before the oil escaped, or no result)
+  int sign() const;
+  /// The verdict in words (verdict_words)
   std::string verdict_words() const;
+  /// sweep.csv's and critical.json's "known": a finished run, or an unstable one whose escaped
+  /// fraction is known
+  bool known() const;
 };
 
 /// Read a run folder: summary.json when the run finished, else the last timeseries.csv row.
-/// `exit_status` is the run's exit status (-1: unknown); `threshold` the case's failure.threshold.
-RunOutcome read_run_outcome(const std::string& dir, int exit_status, double threshold);
+/// `exit_status` is the run's exit status (-1: unknown); `threshold` the case's failure.threshold,
+/// `boom_x_end` its boom.x_end (for the words about the tow).
+RunOutcome read_run_outcome(const std::string& dir, int exit_status, double threshold,
+                            double boom_x_end = Verdict::kUnknown);
+
+/// One run in critical.json: value, run, status, exit_status, verdict ("failed", "contained" or
+/// "undecided", as the bisection reads it), run_verdict (summary.json's "failed", "held" or
+/// "no_verdict"), verdict_words, oil_reached_boom, tow_complete, escaped_fraction, failure_time,
+/// failure_mode, wall_seconds.
+nlohmann::json critical_run_json(const RunOutcome& r, double value);
 
 /// sweep.csv: one row a run.
 std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOutcome>& runs);
