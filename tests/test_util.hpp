@@ -57,7 +57,8 @@ inline std::vector<std::string> csv_fields(const std::string& line) {
 }
 
 /// The cells of a Markdown table row "| a | b |", trimmed.
-inline std::vector<std::string> md_cells(const std::string& row) {
+inline std::vector<std::string> md_cells(std::string row) {
+  while (!row.empty() && (row.back() == '\n' || row.back() == '\r' || row.back() == ' ')) row.pop_back();
   std::vector<std::string> out;
   std::stringstream ss(row);
   std::string cell;
@@ -77,6 +78,34 @@ inline std::string md_row_with(const std::string& text, const std::string& cell)
     for (const auto& c : md_cells(line))
       if (c == cell) return line;
   return {};
+}
+
+/// HTML text with &lt; &gt; &quot; &#39; &amp; turned back into characters.
+inline std::string html_unescape(std::string s) {
+  const std::pair<const char*, const char*> ents[] = {{"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&#39;", "'"},
+                                                      {"&amp;", "&"}};
+  for (const auto& [e, c] : ents)
+    for (auto p = s.find(e); p != std::string::npos; p = s.find(e, p + 1)) s.replace(p, std::string(e).size(), c);
+  return s;
+}
+
+/// The value of attribute `name` in the HTML tag that starts at `from`; "(none)" without it.
+inline std::string attribute(const std::string& html, std::size_t from, const std::string& name) {
+  const auto end = html.find('>', from);
+  const auto p = html.find(" " + name + "=\"", from);
+  if (p == std::string::npos || p > end) return "(none)";
+  const auto b = p + name.size() + 3;
+  return html.substr(b, html.find('"', b) - b);
+}
+
+/// The text of the first <tag …> element at or after `from` (and before `until`) whose opening
+/// tag starts with `open`, unescaped; "(none)" if there is none.
+inline std::string element_text(const std::string& html, std::size_t from, const std::string& open,
+                                const std::string& tag, std::size_t until = std::string::npos) {
+  const auto p = html.find(open, from);
+  if (p == std::string::npos || p >= until) return "(none)";
+  const auto b = html.find('>', p) + 1;
+  return html_unescape(html.substr(b, html.find("</" + tag + ">", b) - b));
 }
 
 }  // namespace tu

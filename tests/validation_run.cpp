@@ -8,6 +8,7 @@
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -15,6 +16,7 @@
 
 #include "io/output.hpp"
 #include "post/report.hpp"
+#include "post/sweep.hpp"
 
 #include "test_util.hpp"
 
@@ -324,4 +326,108 @@ TEST(Run, KilledRunResumesFromItsLastCheckpoint) {
   EXPECT_EQ(slurp(whole + "/timeseries.csv"), slurp(killed + "/timeseries.csv"));
   fs::remove_all(whole);
   fs::remove_all(killed);
+}
+
+namespace {
+
+// A 3-m flume at dx = 0.1 m: a slick on the water and a boom towed from x0 toward boom.x_end.
+std::string verdict_case(double slick_x, double x0, double x_end, double t_end) {
+  return "[case]\nname = \"verdict\"\n[resolution]\ndx = 0.1\n"
+         "[[phases]]\nname = \"water\"\nrho0 = 1000.0\nnu = 1.0e-6\n"
+         "[[phases]]\nname = \"oil\"\nrho0 = 850.0\nnu = 3.32e-6\n"
+         "[time]\nend = " + std::to_string(t_end) + "\noutput_interval = 0.1\n"
+         "[output]\npictures = []\nsnapshots = false\n"
+         "[flume]\nlength = 3.0\ndepth = 0.6\nwall_height = 1.0\n"
+         "[[slick]]\nphase = \"oil\"\nmin = [" + std::to_string(slick_x) + ", 0.6]\nmax = [" +
+         std::to_string(slick_x + 0.5) + ", 0.7]\n"
+         "[boom]\nx0 = " + std::to_string(x0) + "\nspeed = 0.5\nx_end = " + std::to_string(x_end) +
+         "\nfloat_width = 0.3\nfloat_height = 0.2\nskirt_length = 0.2\n";
+}
+
+// The verdict the outputs of the run in `dir` give, each parsed, checked against the others;
+// `log` is the command's standard output. Returns summary.json's verdict.
+std::string one_verdict_everywhere(const std::string& dir, const std::string& log) {
+  const auto s = nlohmann::json::parse(slurp(dir + "/summary.json"));
+  const std::string kind = s.at("verdict").get<std::string>();
+  // the command's last lines: "boomsph: finished at t = … s (… steps, … s): <verdict>" and, when
+  // the tow is not complete, "  <the tow's words>; <what ended it and how to continue it>"
+  std::string words, tow;
+  {
+    std::stringstream ss(log);
+    std::string line;
+    while (std::getline(ss, line)) {
+      if (line.rfind("boomsph: finished at t = ", 0) == 0) words = line.substr(line.find("): ") + 3);
+      if (line.rfind("  the tow is not complete", 0) == 0) tow = line.substr(2, line.find("; ") - 2);
+    }
+  }
+  EXPECT_FALSE(words.empty()) << log;
+  const std::string said = words.rfind("the boom failed", 0) == 0 ? "failed"
+                           : words.rfind("the boom held", 0) == 0 ? "held"
+                           : words.rfind("no verdict", 0) == 0    ? "no_verdict"
+                                                                  : "?";
+  EXPECT_EQ(said, kind) << words;
+  // the same words as those summary.json's data give
+  const auto v = boomsph::read_run_verdict(dir);
+  EXPECT_TRUE(v.has_value());
+  if (!v) return kind;
+  EXPECT_EQ(words, boomsph::verdict_words(*v));
+  EXPECT_EQ(boomsph::verdict_key(v->kind), kind);
+  EXPECT_EQ(tow.empty(), s.at("tow_complete") != false) << log;
+  EXPECT_EQ(tow, boomsph::tow_words(*v));
+  // report.html's banner
+  const std::string html = slurp(dir + "/report.html");
+  const auto at = html.find("<section class=\"verdict");
+  EXPECT_NE(at, std::string::npos);
+  const auto end = html.find("</section>", at);
+  EXPECT_EQ(tu::attribute(html, at, "data-verdict"), kind);
+  EXPECT_EQ(tu::attribute(html, at, "class"),
+            kind == "failed" ? "verdict failed" : kind == "held" ? "verdict held" : "verdict none");
+  EXPECT_EQ(tu::element_text(html, at, "<p class=\"verdict-line\"", "p", end), boomsph::as_sentence(words));
+  EXPECT_EQ(tu::element_text(html, at, "<p class=\"tow\"", "p", end),
+            tow.empty() ? std::string("(none)") : boomsph::as_sentence(tow));
+  // sweep.csv's row and critical.json's entry for the run
+  boomsph::RunOutcome o = boomsph::read_run_outcome(dir, 0, v->threshold, v->boom_x_end);
+  o.values = {"0.5"};
+  std::stringstream csv(boomsph::sweep_csv({{"boom.speed", {"0.5"}}}, {o}));
+  std::string head, row;
+  std::getline(csv, head), std::getline(csv, row);
+  const auto h = tu::csv_fields(head), r = tu::csv_fields(row);
+  std::map<std::string, std::string> col;
+  for (std::size_t i = 0; i < h.size() && i < r.size(); ++i) col[h[i]] = r[i];
+  EXPECT_EQ(col["verdict"], kind);
+  EXPECT_EQ(col["verdict_words"], words);
+  EXPECT_EQ(col["failed"], kind == "failed" ? "true" : "false");
+  EXPECT_EQ(col["tow_complete"], s.at("tow_complete").get<bool>() ? "true" : "false");
+  const auto cj = boomsph::critical_run_json(o, 0.5);
+  EXPECT_EQ(cj["run_verdict"], kind);
+  EXPECT_EQ(cj["verdict_words"], words);
+  EXPECT_EQ(cj["tow_complete"], s.at("tow_complete"));
+  EXPECT_EQ(cj["failure_time"], s.at("failure_time"));
+  return kind;
+}
+
+}  // namespace
+
+// Two short runs of a towed boom: in the first the oil is far ahead and time.end comes first (no
+// verdict, the tow not complete); in the second the slick starts behind the boom, over the
+// float (failed at once by splash-over), and the boom reaches boom.x_end. The command's last
+// lines, summary.json, report.html, sweep.csv's row and critical.json's entry say the same.
+TEST(Run, VerdictIsTheSameInEveryOutput) {
+  const std::string d = tmp("verdict");
+  fs::create_directories(d);
+  auto run = [&](const std::string& name, const std::string& case_text) {
+    tu::put(d + "/" + name + ".toml", case_text);
+    const std::string cmd = std::string(BOOMSPH_EXE) + " --threads 1 run " + d + "/" + name + ".toml --out " + d + "/" +
+                            name + " --no-progress > " + d + "/" + name + ".log 2>&1";
+    const int rc = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << slurp(d + "/" + name + ".log");
+    return slurp(d + "/" + name + ".log");
+  };
+  const std::string far = run("far", verdict_case(0.3, 2.5, 0.5, 0.3));
+  EXPECT_EQ(one_verdict_everywhere(d + "/far", far), "no_verdict");
+  EXPECT_EQ(nlohmann::json::parse(slurp(d + "/far/summary.json"))["tow_complete"], false);
+  const std::string behind = run("behind", verdict_case(2.4, 2.0, 1.95, 2.0));
+  EXPECT_EQ(one_verdict_everywhere(d + "/behind", behind), "failed");
+  EXPECT_EQ(nlohmann::json::parse(slurp(d + "/behind/summary.json"))["tow_complete"], true);
+  fs::remove_all(d);
 }
