@@ -136,10 +136,10 @@ TEST(Flume, AbsorberDragsOnlyInsideItsZone) {
 // Each component's checkpoint state: saved after 40 steps, loaded into the same component of a
 // fresh simulation, saved again, gives the same bytes; and the whole simulation continues bit
 // for bit from it.
-TEST(Flume, EveryComponentsStateRoundTrips) {
-  Simulation a(small_flume());
+void expect_state_round_trips(const std::vector<std::string>& sets) {
+  Simulation a(small_flume(sets));
   for (int k = 0; k < 40; ++k) a.step();
-  Simulation b(small_flume());
+  Simulation b(small_flume(sets));
   const auto& ca = a.system().components();
   const auto& cb = b.system().components();
   for (std::size_t k = 0; k < ca.size(); ++k) {
@@ -155,7 +155,7 @@ TEST(Flume, EveryComponentsStateRoundTrips) {
   EXPECT_EQ(b.inlet_mass_released(), a.inlet_mass_released());
   ArchiveWriter w;
   a.save(w);
-  Simulation c(small_flume());
+  Simulation c(small_flume(sets));
   ArchiveReader r{w.buf};
   c.load(r);
   for (int k = 0; k < 40; ++k) a.step(), c.step();
@@ -165,6 +165,12 @@ TEST(Flume, EveryComponentsStateRoundTrips) {
   EXPECT_EQ(a.boom()->yc, c.boom()->yc);
   EXPECT_EQ(a.inlet_mass_released(), c.inlet_mass_released());
 }
+
+TEST(Flume, EveryComponentsStateRoundTrips) { expect_state_round_trips({}); }
+
+// the Verlet scheme with the full model: the correction matrix and the Reynolds stress it carries
+// from one pass to the next are part of the state
+TEST(Flume, EveryComponentsStateRoundTripsWithTheVerletScheme) { expect_state_round_trips({"time.scheme=\"verlet\""}); }
 
 TEST(Flume, AbsorberWeight) {
   AbsorberDef ab;

@@ -121,6 +121,11 @@ void step_verlet(System& S, double dt_cap) {
   const Model& m = S.model();
   if (!S.rates_valid) {
     neighbour_search(S);
+    // the first pass's correction matrix and Reynolds stress: those of the initial state
+    if (m.kernel_correction || m.smagorinsky_cs > 0) {
+      density_rates(S);
+      update_turbulence(S);
+    }
     fused_rates(S);
     S.rates_valid = true;
   }

@@ -68,6 +68,10 @@ struct Model {
 
   bool periodic_x = false;
 
+  // the pair arithmetic in double, or in single precision ("mixed": twice the vector lanes; the
+  // separations are taken and every sum and the state are kept in double)
+  enum class Precision { Double, Mixed } precision = Precision::Double;
+
   double h() const { return h_over_dx * dx; }
   /// Index of the phase called `name`, -1 if none.
   int phase_index(const std::string& name) const {

@@ -26,34 +26,41 @@ struct Frame {
   double period;
 };
 
+// Inputs in T (double, or float for numerics.precision = "mixed"); the sums are double.
+template <class T>
 struct DensityArgs {
   Frame fr;
-  const double *vx, *vy, *m, *V, *rho, *ph;
-  double *drho, *ws, *mxx, *mxy, *myy, *gxx, *gxy, *gyx, *gyy;
+  const T *vx, *vy, *m, *V, *rho, *ph;
+  // the sums, one record a particle (density_record_size fields: drho, the kernel sum, then the
+  // moments and the velocity gradient as the flags ask)
+  double* acc;
   bool ws_on, diffusion;
   double two_dhc;  // 2 delta h c
 };
 
+template <class T>
 struct ForceArgs {
   Frame fr;
-  const double *vx, *vy, *m, *V, *rho, *inv_rho, *p, *ph, *mu, *mu_wall, *qxx, *qxy, *qyy, *tr, *rxx, *rxy, *ryy;
-  const double *gvx, *gvy;     // solids: ghost velocity
-  const double *cxx, *cxy, *cyy;  // the correction matrix L
+  const T *vx, *vy, *m, *V, *rho, *inv_rho, *p, *ph, *mu, *mu_wall, *qxx, *qxy, *qyy, *tr, *rxx, *rxy, *ryy;
+  const T *gvx, *gvy;        // solids: ghost velocity
+  const T *cxx, *cxy, *cyy;  // the correction matrix L
   double *ax, *ay, *fx, *fy;
   double cp, ach, gvx_g, gvy_g;
   bool colagrossi, harmonic, difference, av, no_slip, hydro_wall, extrapolated;
 };
 
+template <class T>
 struct WallArgs {
   Frame fr;
-  const double *vx, *vy, *rho, *p;
-  const double *grx, *gry;  // per solid particle: g minus its acceleration
+  const T *vx, *vy, *rho, *p;
+  const T *grx, *gry;  // per solid particle: g minus its acceleration
   double *num, *den, *ux, *uy;
 };
 
+template <class T>
 struct ShepardArgs {
   Frame fr;
-  const double *m, *rho, *ph;
+  const T *m, *rho, *ph;
   double *num, *den;
 };
 
@@ -80,78 +87,113 @@ using hn::Min;
 #include "core/terms-inl.hpp"
 }  // namespace terms
 
-using D = hn::ScalableTag<double>;
-using V = hn::Vec<D>;
-using M = hn::Mask<D>;
-constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
+// The passes are written once for a lane type: double (numerics.precision = "double"), or float
+// (precision "mixed": the pair arithmetic in single precision, twice the lanes; separations
+// taken in double, sums kept in double).
+template <class D>
+using VecT = hn::Vec<D>;
+using DD = hn::ScalableTag<double>;
+using DF = hn::ScalableTag<float>;
+constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(float);
+
+template <class D>
+HWY_INLINE VecT<D> C(D d, double v) {
+  return hn::Set(d, static_cast<hn::TFromD<D>>(v));
+}
 
 // The geometry of a vector of pairs of particle (xa, ya) with the neighbours idx[0 .. m), m <= N.
+template <class D>
 struct Geo {
-  hn::Vec<hn::Rebind<int64_t, D>> vi;  // the neighbours' indices
+  using V = VecT<D>;
+  hn::Vec<hn::RebindToSigned<D>> vi;  // the neighbours' indices
   V rx, ry, r2, w, f, gx, gy, rg, r2eta;
-  M in;                                // within the support
+  hn::Mask<D> in;  // within the support
 };
 
-template <KernelType KT>
+template <KernelType KT, class D, class V>
 HWY_INLINE void kernel_wf(D d, V r, V s, double alpha, double inv_h, V& w, V& f) {
-  const V one = hn::Set(d, 1.0), two = hn::Set(d, 2.0);
-  const V a = hn::Set(d, alpha), ah = hn::Set(d, alpha * inv_h);
+  const V one = C(d, 1.0), two = C(d, 2.0);
+  const V a = C(d, alpha), ah = C(d, alpha * inv_h);
   const auto inner = hn::Lt(s, one);
   if constexpr (KT == KernelType::NewCubic) {
     // eq. (4): s < 1: alpha (s^3 - 6 s + 6), W' = alpha/h (3 s^2 - 6); 1 <= s < 2: alpha (2 - s)^3,
     // W' = -3 alpha/h (2 - s)^2
     const V t = hn::Sub(two, s), s2 = hn::Mul(s, s);
-    const V w_in = hn::Mul(a, hn::Add(hn::Sub(hn::Mul(s2, s), hn::Mul(hn::Set(d, 6.0), s)), hn::Set(d, 6.0)));
+    const V w_in = hn::Mul(a, hn::Add(hn::Sub(hn::Mul(s2, s), hn::Mul(C(d, 6.0), s)), C(d, 6.0)));
     const V w_out = hn::Mul(a, hn::Mul(hn::Mul(t, t), t));
-    const V g_in = hn::Mul(ah, hn::Sub(hn::Mul(hn::Set(d, 3.0), s2), hn::Set(d, 6.0)));
-    const V g_out = hn::Mul(hn::Mul(hn::Set(d, -3.0), ah), hn::Mul(t, t));
+    const V g_in = hn::Mul(ah, hn::Sub(hn::Mul(C(d, 3.0), s2), C(d, 6.0)));
+    const V g_out = hn::Mul(hn::Mul(C(d, -3.0), ah), hn::Mul(t, t));
     w = hn::IfThenElse(inner, w_in, w_out);
     f = hn::Div(hn::IfThenElse(inner, g_in, g_out), r);
   } else if constexpr (KT == KernelType::CubicSpline) {
     // eq. (2)
     const V t = hn::Sub(two, s), u = hn::Sub(one, s);
     const V t3 = hn::Mul(hn::Mul(t, t), t), u3 = hn::Mul(hn::Mul(u, u), u);
-    const V w_in = hn::Mul(a, hn::Sub(t3, hn::Mul(hn::Set(d, 4.0), u3)));
-    const V g_in = hn::Mul(ah, hn::Add(hn::Mul(hn::Set(d, -3.0), hn::Mul(t, t)), hn::Mul(hn::Set(d, 12.0), hn::Mul(u, u))));
-    const V g_out = hn::Mul(hn::Mul(hn::Set(d, -3.0), ah), hn::Mul(t, t));
+    const V w_in = hn::Mul(a, hn::Sub(t3, hn::Mul(C(d, 4.0), u3)));
+    const V g_in = hn::Mul(ah, hn::Add(hn::Mul(C(d, -3.0), hn::Mul(t, t)), hn::Mul(C(d, 12.0), hn::Mul(u, u))));
+    const V g_out = hn::Mul(hn::Mul(C(d, -3.0), ah), hn::Mul(t, t));
     w = hn::IfThenElse(inner, w_in, hn::Mul(a, t3));
     f = hn::Div(hn::IfThenElse(inner, g_in, g_out), r);
   } else {
     // Wendland C2: t = 1 - s/2; alpha t^4 (2 s + 1), F = -5 alpha/h^2 t^3 (no division)
-    const V t = hn::Sub(one, hn::Mul(hn::Set(d, 0.5), s));
+    const V t = hn::Sub(one, hn::Mul(C(d, 0.5), s));
     const V t2 = hn::Mul(t, t);
     w = hn::Mul(a, hn::Mul(hn::Mul(t2, t2), hn::Add(hn::Mul(two, s), one)));
-    f = hn::Mul(hn::Set(d, -5.0 * alpha * inv_h * inv_h), hn::Mul(t2, t));
+    f = hn::Mul(C(d, -5.0 * alpha * inv_h * inv_h), hn::Mul(t2, t));
     (void)r;
   }
 }
 
-// Fills g for the pairs (a, idx[k]), k < m; false when none is within the support. W and F are
-// zero outside the support, so every term of such a lane is zero.
-template <KernelType KT>
-HWY_INLINE bool geometry(const Frame& fr, V xa, V ya, const std::uint32_t* idx, std::size_t m, Geo& g) {
-  const D d;
-  const hn::Rebind<int32_t, D> di32;
-  const hn::Rebind<int64_t, D> di64;
-  const std::size_t N = hn::Lanes(d);
-  const auto* src = reinterpret_cast<const int32_t*>(idx);
-  const auto vi32 = m < N ? hn::MaskedLoad(hn::FirstN(di32, m), di32, src) : hn::LoadU(di32, src);
-  g.vi = hn::PromoteTo(di64, vi32);
-  const V xb = hn::GatherIndex(d, fr.x, g.vi), yb = hn::GatherIndex(d, fr.y, g.vi);
-  V rx = hn::Sub(xa, xb);
+// The separations (minimum image) of particle a from the neighbours with indices vi64, in double.
+template <class DH>
+HWY_INLINE void separation(const Frame& fr, VecT<DH> xa, VecT<DH> ya, hn::Vec<hn::Rebind<int64_t, DH>> vi64,
+                           VecT<DH>& rx, VecT<DH>& ry) {
+  const DH d;
+  rx = hn::Sub(xa, hn::GatherIndex(d, fr.x, vi64));
   if (fr.periodic) {
-    const V period = hn::Set(d, fr.period), half = hn::Set(d, 0.5 * fr.period);
+    const auto period = hn::Set(d, fr.period), half = hn::Set(d, 0.5 * fr.period);
     rx = hn::IfThenElse(hn::Gt(rx, half), hn::Sub(rx, period), rx);
     rx = hn::IfThenElse(hn::Lt(rx, hn::Neg(half)), hn::Add(rx, period), rx);
   }
-  const V ry = hn::Sub(ya, yb);
+  ry = hn::Sub(ya, hn::GatherIndex(d, fr.y, vi64));
+}
+
+// Fills g for the pairs (a, idx[k]), k < m; false when none is within the support. W and F are
+// zero outside the support, so every term of such a lane is zero.
+template <KernelType KT, class D>
+HWY_INLINE bool geometry(const Frame& fr, double xa, double ya, const std::uint32_t* idx, std::size_t m, Geo<D>& g) {
+  using V = VecT<D>;
+  const D d;
+  const std::size_t N = hn::Lanes(d);
+  const auto* src = reinterpret_cast<const int32_t*>(idx);
+  V rx, ry;
+  if constexpr (sizeof(hn::TFromD<D>) == 8) {
+    const hn::Rebind<int32_t, D> di32;
+    const auto vi32 = m < N ? hn::MaskedLoad(hn::FirstN(di32, m), di32, src) : hn::LoadU(di32, src);
+    g.vi = hn::PromoteTo(hn::RebindToSigned<D>(), vi32);
+    separation<D>(fr, hn::Set(d, xa), hn::Set(d, ya), g.vi, rx, ry);
+  } else {
+    // float lanes: the separations in double, half a vector at a time, then rounded to float
+    const hn::RebindToSigned<D> di32;
+    g.vi = m < N ? hn::MaskedLoad(hn::FirstN(di32, m), di32, src) : hn::LoadU(di32, src);
+    const hn::Half<D> dh;
+    const hn::Rebind<double, decltype(dh)> dd;
+    const hn::Rebind<int64_t, decltype(dh)> di64;
+    const auto lo = hn::PromoteTo(di64, hn::LowerHalf(g.vi)), hi = hn::PromoteTo(di64, hn::UpperHalf(hn::Half<decltype(di32)>(), g.vi));
+    VecT<decltype(dd)> rxl, ryl, rxh, ryh;
+    separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), lo, rxl, ryl);
+    separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), hi, rxh, ryh);
+    rx = hn::Combine(d, hn::DemoteTo(dh, rxh), hn::DemoteTo(dh, rxl));
+    ry = hn::Combine(d, hn::DemoteTo(dh, ryh), hn::DemoteTo(dh, ryl));
+  }
   const V r2 = hn::Add(hn::Mul(rx, rx), hn::Mul(ry, ry));
-  M in = hn::Lt(r2, hn::Set(d, fr.support2));
+  auto in = hn::Lt(r2, C(d, fr.support2));
   if (m < N) in = hn::And(in, hn::FirstN(d, m));
   if (hn::AllFalse(d, in)) return false;
-  const V r = hn::Sqrt(r2);
+  // at distance 0 (a lane masked off, or coincident particles) W' / r is not needed
+  const V r = hn::Sqrt(hn::IfThenElse(in, r2, C(d, 1.0)));
   V w, f;
-  kernel_wf<KT>(d, r, hn::Mul(r, hn::Set(d, 1.0 / fr.h)), fr.alpha, 1.0 / fr.h, w, f);
+  kernel_wf<KT>(d, r, hn::Mul(r, C(d, 1.0 / fr.h)), fr.alpha, 1.0 / fr.h, w, f);
   g.in = in;
   g.rx = rx, g.ry = ry, g.r2 = r2;
   g.w = hn::IfThenElseZero(in, w);
@@ -159,17 +201,21 @@ HWY_INLINE bool geometry(const Frame& fr, V xa, V ya, const std::uint32_t* idx, 
   g.gx = hn::Mul(g.f, rx);
   g.gy = hn::Mul(g.f, ry);
   g.rg = hn::Mul(g.f, r2);  // r_ab . g
-  g.r2eta = hn::Add(r2, hn::Set(d, fr.eta));
+  g.r2eta = hn::Add(r2, C(d, fr.eta));
   return true;
 }
 
-HWY_INLINE V gather(const double* p, const Geo& g) { return hn::GatherIndex(D(), p, g.vi); }
+template <class D, class T>
+HWY_INLINE VecT<D> gather(const T* p, const Geo<D>& g) {
+  return hn::GatherIndex(D(), p, g.vi);
+}
 
 // Add the lanes within the support of vals[j] to arr[j][idx[lane]], lane by lane, in lane order.
-template <std::size_t K>
-HWY_INLINE void scatter_add(const Geo& g, const std::uint32_t* idx, double* const (&arr)[K], const V (&vals)[K]) {
+template <class D, std::size_t K>
+HWY_INLINE void scatter_add(const Geo<D>& g, const std::uint32_t* idx, double* const (&arr)[K], const VecT<D> (&vals)[K]) {
+  using T = hn::TFromD<D>;
   const D d;
-  alignas(64) double tmp[K][kMaxLanes];
+  alignas(64) T tmp[K][kMaxLanes];
   for (std::size_t j = 0; j < K; ++j) hn::Store(vals[j], d, tmp[j]);
   alignas(8) uint8_t bytes[8] = {};
   hn::StoreMaskBits(d, g.in, bytes);
@@ -179,16 +225,48 @@ HWY_INLINE void scatter_add(const Geo& g, const std::uint32_t* idx, double* cons
     const unsigned lane = static_cast<unsigned>(__builtin_ctzll(bits));
     bits &= bits - 1;
     const std::uint32_t b = idx[lane];
-    for (std::size_t j = 0; j < K; ++j) arr[j][b] += tmp[j][lane];
+    for (std::size_t j = 0; j < K; ++j) arr[j][b] += static_cast<double>(tmp[j][lane]);
   }
 }
 
-HWY_INLINE double sum(V v) { return hn::GetLane(hn::SumOfLanes(D(), v)); }
+// The same into records of K sums a particle: rec[idx[lane] K + j] += vals[j][lane].
+template <class D, std::size_t K>
+HWY_INLINE void scatter_add_records(const Geo<D>& g, const std::uint32_t* idx, double* rec, const VecT<D> (&vals)[K]) {
+  using T = hn::TFromD<D>;
+  const D d;
+  alignas(64) T tmp[K][kMaxLanes];
+  for (std::size_t j = 0; j < K; ++j) hn::Store(vals[j], d, tmp[j]);
+  alignas(8) uint8_t bytes[8] = {};
+  hn::StoreMaskBits(d, g.in, bytes);
+  std::uint64_t bits = 0;
+  for (std::size_t i = 0; i < (hn::Lanes(d) + 7) / 8; ++i) bits |= static_cast<std::uint64_t>(bytes[i]) << (8 * i);
+  while (bits) {
+    const unsigned lane = static_cast<unsigned>(__builtin_ctzll(bits));
+    bits &= bits - 1;
+    double* r = rec + static_cast<std::size_t>(idx[lane]) * K;
+    for (std::size_t j = 0; j < K; ++j) r[j] += static_cast<double>(tmp[j][lane]);
+  }
+}
+
+// the sum of a vector's lanes, in double, in a fixed order
+template <class D>
+HWY_INLINE double sum(VecT<D> v) {
+  if constexpr (sizeof(hn::TFromD<D>) == 8) {
+    return hn::GetLane(hn::SumOfLanes(D(), v));
+  } else {
+    // float lanes: add the two halves in double
+    const hn::Half<D> dh;
+    const hn::Rebind<double, decltype(dh)> dd;
+    const auto lo = hn::PromoteTo(dd, hn::LowerHalf(v)), hi = hn::PromoteTo(dd, hn::UpperHalf(dh, v));
+    return hn::GetLane(hn::SumOfLanes(dd, hn::Add(lo, hi)));
+  }
+}
 
 // ------------------------------------------------------------------------------------------
 // The driver: every fluid particle's listed pairs, once, in the fixed strip order.
 template <KernelType KT, class Pass>
 long drive(const Frame& fr, const Pass& pass) {
+  using D = typename Pass::Tag;
   const CellGrid& g = *fr.grid;
   const NeighbourList& nl = *fr.nl;
   const int ns = g.strips();
@@ -203,10 +281,10 @@ long drive(const Frame& fr, const Pass& pass) {
         const std::uint32_t a1 = g.strip_end(s);
         for (std::uint32_t a = g.strip_begin(s); a < a1; ++a) {
           if (fr.kind[a] != static_cast<std::uint8_t>(Kind::Fluid)) continue;
-          const V xa = hn::Set(d, fr.x[a]), ya = hn::Set(d, fr.y[a]);
+          const double xa = fr.x[a], ya = fr.y[a];
           auto A = pass.begin(a);
           const std::uint32_t *jb = nl.begin(a), *js = nl.split(a), *je = nl.end(a);
-          Geo geo;
+          Geo<D> geo;
           if constexpr (Pass::kFluidPairs)
             for (const std::uint32_t* j = jb; j < js; j += N) {
               const std::size_t m = static_cast<std::size_t>(js - j) < N ? static_cast<std::size_t>(js - j) : N;
@@ -244,10 +322,13 @@ long drive_any(const Frame& fr, const Pass& pass) {
 // ------------------------------------------------------------------------------------------
 // Pass 1: continuity (12) with delta-SPH, the kernel sum (19), the correction matrix's moments
 // and the velocity gradient for (8).
-template <bool KGC, bool SPS>
+template <class D, bool KGC, bool SPS>
 struct DensityV {
+  using Tag = D;
+  using V = VecT<D>;
+  using T = hn::TFromD<D>;
   static constexpr bool kFluidPairs = true, kSolidPairs = true;
-  const DensityArgs& q;
+  const DensityArgs<T>& q;
   struct Acc {
     V vx, vy, m, Vol, rho, ph;
     V drho, ws, mxx, mxy, myy, gxx, gxy, gyx, gyy;
@@ -259,7 +340,7 @@ struct DensityV {
             hn::Set(d, q.ph[a]), z, z, z, z, z, z, z, z, z};
   }
   // what every neighbour, fluid or solid, adds to a's correction matrix and velocity gradient
-  HWY_INLINE void moments(Acc& A, V Vb, const Geo& g, V uabx, V uaby) const {
+  HWY_INLINE void moments(Acc& A, V Vb, const Geo<D>& g, V uabx, V uaby) const {
     if constexpr (KGC) {
       A.mxx = hn::Sub(A.mxx, hn::Mul(hn::Mul(Vb, g.rx), g.gx));
       A.mxy = hn::Sub(A.mxy, hn::Mul(hn::Mul(Vb, g.rx), g.gy));
@@ -272,17 +353,17 @@ struct DensityV {
       A.gyy = hn::Sub(A.gyy, hn::Mul(hn::Mul(Vb, uaby), g.gy));
     }
   }
-  void fluid(Acc& A, const Geo& g, const std::uint32_t* idx) const {
+  void fluid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     const D d;
     const V vxb = gather(q.vx, g), vyb = gather(q.vy, g), mb = gather(q.m, g), Vb = gather(q.V, g);
     const V rhob = gather(q.rho, g), phb = gather(q.ph, g);
     const V uabx = hn::Sub(A.vx, vxb), uaby = hn::Sub(A.vy, vyb);
     const V ug = hn::Add(hn::Mul(uabx, g.gx), hn::Mul(uaby, g.gy));
-    const M same = hn::Eq(A.ph, phb);
+    const auto same = hn::Eq(A.ph, phb);
     A.drho = hn::Add(A.drho, terms::continuity(same, mb, A.rho, Vb, ug));
     V b_drho = terms::continuity(same, A.m, rhob, A.Vol, ug);
     if (q.diffusion) {
-      const V psi = hn::IfThenElseZero(same, terms::density_diffusion(hn::Set(d, q.two_dhc), A.rho, rhob, g.rg, g.r2eta));
+      const V psi = hn::IfThenElseZero(same, terms::density_diffusion(C(d, q.two_dhc), A.rho, rhob, g.rg, g.r2eta));
       A.drho = hn::Add(A.drho, hn::Mul(psi, Vb));
       b_drho = hn::Sub(b_drho, hn::Mul(psi, A.Vol));
     }
@@ -294,31 +375,27 @@ struct DensityV {
     moments(A, Vb, g, uabx, uaby);
     // b's moments: r_ba (x) grad_b W_ba and u_ba (x) grad_b W_ba are a's, two signs flipped
     if constexpr (KGC && SPS) {
-      double* const arr[9] = {q.drho, q.ws, q.mxx, q.mxy, q.myy, q.gxx, q.gxy, q.gyx, q.gyy};
       const V vals[9] = {b_drho, b_ws, hn::Neg(hn::Mul(hn::Mul(A.Vol, g.rx), g.gx)),
                          hn::Neg(hn::Mul(hn::Mul(A.Vol, g.rx), g.gy)), hn::Neg(hn::Mul(hn::Mul(A.Vol, g.ry), g.gy)),
                          hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gx)), hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gy)),
                          hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gx)), hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gy))};
-      scatter_add(g, idx, arr, vals);
+      scatter_add_records(g, idx, q.acc, vals);
     } else if constexpr (KGC) {
-      double* const arr[5] = {q.drho, q.ws, q.mxx, q.mxy, q.myy};
       const V vals[5] = {b_drho, b_ws, hn::Neg(hn::Mul(hn::Mul(A.Vol, g.rx), g.gx)),
                          hn::Neg(hn::Mul(hn::Mul(A.Vol, g.rx), g.gy)), hn::Neg(hn::Mul(hn::Mul(A.Vol, g.ry), g.gy))};
-      scatter_add(g, idx, arr, vals);
+      scatter_add_records(g, idx, q.acc, vals);
     } else if constexpr (SPS) {
-      double* const arr[6] = {q.drho, q.ws, q.gxx, q.gxy, q.gyx, q.gyy};
       const V vals[6] = {b_drho, b_ws, hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gx)),
                          hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gy)), hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gx)),
                          hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gy))};
-      scatter_add(g, idx, arr, vals);
+      scatter_add_records(g, idx, q.acc, vals);
     } else {
-      double* const arr[2] = {q.drho, q.ws};
       const V vals[2] = {b_drho, b_ws};
-      scatter_add(g, idx, arr, vals);
+      scatter_add_records(g, idx, q.acc, vals);
     }
   }
   // a wall or body neighbour counts as an other-phase neighbour carrying the wall's velocity
-  void solid(Acc& A, const Geo& g, const std::uint32_t*) const {
+  void solid(Acc& A, const Geo<D>& g, const std::uint32_t*) const {
     const D d;
     const V vxw = gather(q.vx, g), vyw = gather(q.vy, g), mw = gather(q.m, g), Vw = gather(q.V, g);
     const V uabx = hn::Sub(A.vx, vxw), uaby = hn::Sub(A.vy, vyw);
@@ -327,19 +404,22 @@ struct DensityV {
     if (q.ws_on) A.ws = hn::Add(A.ws, hn::Mul(g.w, Vw));
     moments(A, Vw, g, uabx, uaby);
   }
+  static constexpr std::size_t K = 2 + (KGC ? 3 : 0) + (SPS ? 4 : 0);
   void end(std::uint32_t a, const Acc& A) const {
-    q.drho[a] += sum(A.drho);
-    q.ws[a] += sum(A.ws);
+    double* r = q.acc + static_cast<std::size_t>(a) * K;
+    r[0] += sum<D>(A.drho);
+    r[1] += sum<D>(A.ws);
+    std::size_t j = 2;
     if constexpr (KGC) {
-      q.mxx[a] += sum(A.mxx);
-      q.mxy[a] += sum(A.mxy);
-      q.myy[a] += sum(A.myy);
+      r[j++] += sum<D>(A.mxx);
+      r[j++] += sum<D>(A.mxy);
+      r[j++] += sum<D>(A.myy);
     }
     if constexpr (SPS) {
-      q.gxx[a] += sum(A.gxx);
-      q.gxy[a] += sum(A.gxy);
-      q.gyx[a] += sum(A.gyx);
-      q.gyy[a] += sum(A.gyy);
+      r[j++] += sum<D>(A.gxx);
+      r[j++] += sum<D>(A.gxy);
+      r[j++] += sum<D>(A.gyx);
+      r[j++] += sum<D>(A.gyy);
     }
   }
 };
@@ -348,10 +428,13 @@ struct DensityV {
 // Pass 2: minus (13)-(15) (pressure with the interface coefficient (16), laminar viscosity,
 // Reynolds stress), the artificial viscosity (an option), the wall force (20) and its reaction
 // (21) on the wall or body particle.
-template <bool KGC, bool LAM, bool SPS>
+template <class D, bool KGC, bool LAM, bool SPS>
 struct ForceV {
+  using Tag = D;
+  using V = VecT<D>;
+  using T = hn::TFromD<D>;
   static constexpr bool kFluidPairs = true, kSolidPairs = true;
-  const ForceArgs& q;
+  const ForceArgs<T>& q;
   struct Acc {
     V vx, vy, m, wb, pscale, rho, p, ph, mu, mu_wall2, tr;
     terms::Sym2<V> Q, L, R;
@@ -359,10 +442,10 @@ struct ForceV {
   };
   Acc begin(std::uint32_t a) const {
     const D d;
-    const V z = hn::Zero(d), one = hn::Set(d, 1.0);
+    const V z = hn::Zero(d), one = C(d, 1.0);
     Acc A{hn::Set(d, q.vx[a]), hn::Set(d, q.vy[a]), hn::Set(d, q.m[a]), hn::Set(d, q.colagrossi ? q.V[a] : q.m[a]),
           q.colagrossi ? hn::Set(d, q.inv_rho[a]) : one, hn::Set(d, q.rho[a]), hn::Set(d, q.p[a]), hn::Set(d, q.ph[a]),
-          hn::Set(d, q.mu[a]), z, one, {}, {}, {}, z, z};
+          hn::Set(d, q.mu[a]), z, one, {z, z, z}, {one, z, one}, {z, z, z}, z, z};
     A.Q = KGC ? terms::Sym2<V>{hn::Set(d, q.qxx[a]), hn::Set(d, q.qxy[a]), hn::Set(d, q.qyy[a])}
               : terms::Sym2<V>{hn::Set(d, q.qxx[a]), z, hn::Set(d, q.qxx[a])};
     if constexpr (KGC) {
@@ -371,17 +454,17 @@ struct ForceV {
     }
     if constexpr (SPS) A.R = {hn::Set(d, q.rxx[a]), hn::Set(d, q.rxy[a]), hn::Set(d, q.ryy[a])};
     // the wall's viscous stress (2 mu, with the eddy viscosity and the correction's trace); 0 without no-slip
-    A.mu_wall2 = q.no_slip ? hn::Set(d, 2.0 * (KGC ? q.tr[a] : 1.0) * q.mu_wall[a]) : z;
+    A.mu_wall2 = q.no_slip ? C(d, 2.0 * (KGC ? static_cast<double>(q.tr[a]) : 1.0) * static_cast<double>(q.mu_wall[a])) : z;
     return A;
   }
-  void fluid(Acc& A, const Geo& g, const std::uint32_t* idx) const {
+  void fluid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     const D d;
-    const V z = hn::Zero(d), one = hn::Set(d, 1.0);
+    const V z = hn::Zero(d), one = C(d, 1.0);
     const V vxb = gather(q.vx, g), vyb = gather(q.vy, g), mb = gather(q.m, g), rhob = gather(q.rho, g);
     const V phb = gather(q.ph, g);
     const V uabx = hn::Sub(A.vx, vxb), uaby = hn::Sub(A.vy, vyb);
-    const M same = hn::Eq(A.ph, phb);
-    const V cab = terms::interface_coefficient(same, hn::Set(d, q.cp), z);
+    const auto same = hn::Eq(A.ph, phb);
+    const V cab = terms::interface_coefficient(same, C(d, q.cp), z);
     // minus (13)/(16): a gets -(1 + C_ab) wb_b pscale_a (Q_a + Q_b) g, b the opposite with a's weights
     const V qxxb = gather(q.qxx, g);
     const terms::Sym2<V> Qb = KGC ? terms::Sym2<V>{qxxb, gather(q.qxy, g), gather(q.qyy, g)} : terms::Sym2<V>{qxxb, z, qxxb};
@@ -398,9 +481,9 @@ struct ForceV {
     }
     if constexpr (LAM) {
       // (14), with the mean trace of the correction matrices
-      const V mu_ab = terms::pair_viscosity(q.harmonic, same, A.mu, gather(q.mu, g), hn::Set(d, 4.0), hn::Set(d, 1e-300));
+      const V mu_ab = terms::pair_viscosity(q.harmonic, same, A.mu, gather(q.mu, g), C(d, 4.0), C(d, 1e-30));
       V k = terms::laminar(mu_ab, A.rho, rhob, g.rg, g.r2eta);
-      if constexpr (KGC) k = hn::Mul(k, hn::Mul(hn::Set(d, 0.5), hn::Add(A.tr, gather(q.tr, g))));
+      if constexpr (KGC) k = hn::Mul(k, hn::Mul(C(d, 0.5), hn::Add(A.tr, gather(q.tr, g))));
       ax = hn::Add(ax, hn::Mul(hn::Mul(mb, k), uabx)), ay = hn::Add(ay, hn::Mul(hn::Mul(mb, k), uaby));
       bx = hn::Sub(bx, hn::Mul(hn::Mul(A.m, k), uabx)), by = hn::Sub(by, hn::Mul(hn::Mul(A.m, k), uaby));
     }
@@ -411,7 +494,7 @@ struct ForceV {
     }
     if (q.av) {
       const V ur = hn::Add(hn::Mul(uabx, g.rx), hn::Mul(uaby, g.ry));
-      const V pi = terms::artificial_viscosity(hn::Set(d, q.ach), ur, hn::Mul(hn::Set(d, 0.5), hn::Add(A.rho, rhob)), g.r2eta, z);
+      const V pi = terms::artificial_viscosity(C(d, q.ach), ur, hn::Mul(C(d, 0.5), hn::Add(A.rho, rhob)), g.r2eta, z);
       ax = hn::Sub(ax, hn::Mul(hn::Mul(mb, pi), g.gx)), ay = hn::Sub(ay, hn::Mul(hn::Mul(mb, pi), g.gy));
       bx = hn::Add(bx, hn::Mul(hn::Mul(A.m, pi), g.gx)), by = hn::Add(by, hn::Mul(hn::Mul(A.m, pi), g.gy));
     }
@@ -421,12 +504,12 @@ struct ForceV {
     scatter_add(g, idx, arr, vals);
   }
   // (20) on a, its reaction (21) on the wall or body particle
-  void solid(Acc& A, const Geo& g, const std::uint32_t* idx) const {
+  void solid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     const D d;
     const V z = hn::Zero(d);
     const V Vw = gather(q.V, g);
     const V pw = q.extrapolated ? gather(q.p, g)
-                                : terms::wall_pressure(q.hydro_wall, A.p, A.rho, hn::Set(d, q.gvx_g), hn::Set(d, q.gvy_g), g.rx, g.ry);
+                                : terms::wall_pressure(q.hydro_wall, A.p, A.rho, C(d, q.gvx_g), C(d, q.gvy_g), g.rx, g.ry);
     V cgx = g.gx, cgy = g.gy;
     if constexpr (KGC) {
       const terms::V2<V> c = terms::apply(A.L, g.gx, g.gy);
@@ -436,7 +519,7 @@ struct ForceV {
                                          hn::Sub(A.vx, gather(q.gvx, g)), hn::Sub(A.vy, gather(q.gvy, g)), z);
     if (q.av) {
       const V ur = hn::Add(hn::Mul(hn::Sub(A.vx, gather(q.vx, g)), g.rx), hn::Mul(hn::Sub(A.vy, gather(q.vy, g)), g.ry));
-      const V pi = terms::artificial_viscosity(hn::Set(d, q.ach), ur, A.rho, g.r2eta, z);
+      const V pi = terms::artificial_viscosity(C(d, q.ach), ur, A.rho, g.r2eta, z);
       acc.x = hn::Sub(acc.x, hn::Mul(hn::Mul(hn::Mul(A.rho, Vw), pi), g.gx));
       acc.y = hn::Sub(acc.y, hn::Mul(hn::Mul(hn::Mul(A.rho, Vw), pi), g.gy));
     }
@@ -446,28 +529,30 @@ struct ForceV {
     scatter_add(g, idx, arr, vals);
   }
   void end(std::uint32_t a, const Acc& A) const {
-    q.ax[a] += sum(A.ax);
-    q.ay[a] += sum(A.ay);
+    q.ax[a] += sum<D>(A.ax);
+    q.ay[a] += sum<D>(A.ay);
   }
 };
 
 // ------------------------------------------------------------------------------------------
-// The Verlet scheme's pass: the density terms and the momentum terms at one state.
-template <bool LAM>
+// The Verlet scheme's pass: the density terms and the momentum terms at one state (the momentum
+// with the correction matrix and Reynolds stress of the previous pass).
+template <class D, bool KGC, bool LAM, bool SPS>
 struct FusedV {
+  using Tag = D;
   static constexpr bool kFluidPairs = true, kSolidPairs = true;
-  DensityV<false, false> dp;
-  ForceV<false, LAM, false> fp;
+  DensityV<D, KGC, SPS> dp;
+  ForceV<D, KGC, LAM, SPS> fp;
   struct Acc {
-    typename DensityV<false, false>::Acc d;
-    typename ForceV<false, LAM, false>::Acc f;
+    typename DensityV<D, KGC, SPS>::Acc d;
+    typename ForceV<D, KGC, LAM, SPS>::Acc f;
   };
   Acc begin(std::uint32_t a) const { return {dp.begin(a), fp.begin(a)}; }
-  void fluid(Acc& A, const Geo& g, const std::uint32_t* idx) const {
+  void fluid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     dp.fluid(A.d, g, idx);
     fp.fluid(A.f, g, idx);
   }
-  void solid(Acc& A, const Geo& g, const std::uint32_t* idx) const {
+  void solid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     dp.solid(A.d, g, idx);
     fp.solid(A.f, g, idx);
   }
@@ -479,9 +564,13 @@ struct FusedV {
 
 // ------------------------------------------------------------------------------------------
 // The fluid around each wall and body particle (its extrapolated pressure and ghost velocity).
+template <class D>
 struct WallV {
+  using Tag = D;
+  using V = VecT<D>;
+  using T = hn::TFromD<D>;
   static constexpr bool kFluidPairs = false, kSolidPairs = true;
-  const WallArgs& q;
+  const WallArgs<T>& q;
   struct Acc {
     V vx, vy, rho, p;
   };
@@ -489,8 +578,8 @@ struct WallV {
     const D d;
     return {hn::Set(d, q.vx[a]), hn::Set(d, q.vy[a]), hn::Set(d, q.rho[a]), hn::Set(d, q.p[a])};
   }
-  void fluid(Acc&, const Geo&, const std::uint32_t*) const {}
-  void solid(Acc& A, const Geo& g, const std::uint32_t* idx) const {
+  void fluid(Acc&, const Geo<D>&, const std::uint32_t*) const {}
+  void solid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     double* const arr[4] = {q.num, q.den, q.ux, q.uy};
     const V vals[4] = {terms::wall_pressure_average(A.p, A.rho, gather(q.grx, g), gather(q.gry, g), g.rx, g.ry, g.w), g.w,
                        hn::Mul(A.vx, g.w), hn::Mul(A.vy, g.w)};
@@ -500,20 +589,24 @@ struct WallV {
 };
 
 // The Shepard filter's sums (18), same-phase neighbours: sum m_b W and sum V_b W.
+template <class D>
 struct ShepardV {
+  using Tag = D;
+  using V = VecT<D>;
+  using T = hn::TFromD<D>;
   static constexpr bool kFluidPairs = true, kSolidPairs = false;
-  const ShepardArgs& q;
+  const ShepardArgs<T>& q;
   struct Acc {
     V m, Vol, ph, num, den;
   };
   Acc begin(std::uint32_t a) const {
     const D d;
     const V z = hn::Zero(d);
-    return {hn::Set(d, q.m[a]), hn::Set(d, q.m[a] / q.rho[a]), hn::Set(d, q.ph[a]), z, z};
+    return {hn::Set(d, q.m[a]), hn::Div(hn::Set(d, q.m[a]), hn::Set(d, q.rho[a])), hn::Set(d, q.ph[a]), z, z};
   }
-  void fluid(Acc& A, const Geo& g, const std::uint32_t* idx) const {
+  void fluid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     const V mb = gather(q.m, g), rhob = gather(q.rho, g);
-    const M same = hn::Eq(A.ph, gather(q.ph, g));
+    const auto same = hn::Eq(A.ph, gather(q.ph, g));
     const V w = hn::IfThenElseZero(same, g.w);
     A.num = hn::Add(A.num, hn::Mul(mb, w));
     A.den = hn::Add(A.den, hn::Mul(hn::Div(mb, rhob), w));
@@ -521,41 +614,64 @@ struct ShepardV {
     const V vals[2] = {hn::Mul(A.m, w), hn::Mul(A.Vol, w)};
     scatter_add(g, idx, arr, vals);
   }
-  void solid(Acc&, const Geo&, const std::uint32_t*) const {}
+  void solid(Acc&, const Geo<D>&, const std::uint32_t*) const {}
   void end(std::uint32_t a, const Acc& A) const {
-    q.num[a] += sum(A.num);
-    q.den[a] += sum(A.den);
+    q.num[a] += sum<D>(A.num);
+    q.den[a] += sum<D>(A.den);
   }
 };
 
 // ------------------------------------------------------------------------------------------
-// Entry points (one per pass, dispatched to the best instruction set)
+// Entry points (one per pass and precision, dispatched to the best instruction set)
 
-long Density(const DensityArgs& q, bool kgc, bool sps) {
-  if (kgc && sps) return drive_any(q.fr, DensityV<true, true>{q});
-  if (kgc) return drive_any(q.fr, DensityV<true, false>{q});
-  if (sps) return drive_any(q.fr, DensityV<false, true>{q});
-  return drive_any(q.fr, DensityV<false, false>{q});
+template <class D>
+long density_t(const DensityArgs<hn::TFromD<D>>& q, bool kgc, bool sps) {
+  if (kgc && sps) return drive_any(q.fr, DensityV<D, true, true>{q});
+  if (kgc) return drive_any(q.fr, DensityV<D, true, false>{q});
+  if (sps) return drive_any(q.fr, DensityV<D, false, true>{q});
+  return drive_any(q.fr, DensityV<D, false, false>{q});
 }
 
-void Force(const ForceArgs& q, bool kgc, bool lam, bool sps) {
+template <class D>
+void force_t(const ForceArgs<hn::TFromD<D>>& q, bool kgc, bool lam, bool sps) {
   if (kgc) {
-    if (lam) sps ? drive_any(q.fr, ForceV<true, true, true>{q}) : drive_any(q.fr, ForceV<true, true, false>{q});
-    else sps ? drive_any(q.fr, ForceV<true, false, true>{q}) : drive_any(q.fr, ForceV<true, false, false>{q});
+    if (lam) sps ? drive_any(q.fr, ForceV<D, true, true, true>{q}) : drive_any(q.fr, ForceV<D, true, true, false>{q});
+    else sps ? drive_any(q.fr, ForceV<D, true, false, true>{q}) : drive_any(q.fr, ForceV<D, true, false, false>{q});
   } else {
-    if (lam) sps ? drive_any(q.fr, ForceV<false, true, true>{q}) : drive_any(q.fr, ForceV<false, true, false>{q});
-    else sps ? drive_any(q.fr, ForceV<false, false, true>{q}) : drive_any(q.fr, ForceV<false, false, false>{q});
+    if (lam) sps ? drive_any(q.fr, ForceV<D, false, true, true>{q}) : drive_any(q.fr, ForceV<D, false, true, false>{q});
+    else sps ? drive_any(q.fr, ForceV<D, false, false, true>{q}) : drive_any(q.fr, ForceV<D, false, false, false>{q});
   }
 }
 
-long Fused(const DensityArgs& dq, const ForceArgs& fq, bool lam) {
-  if (lam) return drive_any(dq.fr, FusedV<true>{{dq}, {fq}});
-  return drive_any(dq.fr, FusedV<false>{{dq}, {fq}});
+template <class D, bool KGC>
+long fused_k(const DensityArgs<hn::TFromD<D>>& dq, const ForceArgs<hn::TFromD<D>>& fq, bool lam, bool sps) {
+  if (lam) {
+    if (sps) return drive_any(dq.fr, FusedV<D, KGC, true, true>{{dq}, {fq}});
+    return drive_any(dq.fr, FusedV<D, KGC, true, false>{{dq}, {fq}});
+  }
+  if (sps) return drive_any(dq.fr, FusedV<D, KGC, false, true>{{dq}, {fq}});
+  return drive_any(dq.fr, FusedV<D, KGC, false, false>{{dq}, {fq}});
 }
 
-void Wall(const WallArgs& q) { drive_any(q.fr, WallV{q}); }
+template <class D>
+long fused_t(const DensityArgs<hn::TFromD<D>>& dq, const ForceArgs<hn::TFromD<D>>& fq, bool kgc, bool lam, bool sps) {
+  return kgc ? fused_k<D, true>(dq, fq, lam, sps) : fused_k<D, false>(dq, fq, lam, sps);
+}
 
-void Shepard(const ShepardArgs& q) { drive_any(q.fr, ShepardV{q}); }
+long Density(const DensityArgs<double>& q, bool kgc, bool sps) { return density_t<DD>(q, kgc, sps); }
+long DensityF(const DensityArgs<float>& q, bool kgc, bool sps) { return density_t<DF>(q, kgc, sps); }
+void Force(const ForceArgs<double>& q, bool kgc, bool lam, bool sps) { force_t<DD>(q, kgc, lam, sps); }
+void ForceF(const ForceArgs<float>& q, bool kgc, bool lam, bool sps) { force_t<DF>(q, kgc, lam, sps); }
+long Fused(const DensityArgs<double>& dq, const ForceArgs<double>& fq, bool kgc, bool lam, bool sps) {
+  return fused_t<DD>(dq, fq, kgc, lam, sps);
+}
+long FusedF(const DensityArgs<float>& dq, const ForceArgs<float>& fq, bool kgc, bool lam, bool sps) {
+  return fused_t<DF>(dq, fq, kgc, lam, sps);
+}
+void Wall(const WallArgs<double>& q) { drive_any(q.fr, WallV<DD>{q}); }
+void WallF(const WallArgs<float>& q) { drive_any(q.fr, WallV<DF>{q}); }
+void Shepard(const ShepardArgs<double>& q) { drive_any(q.fr, ShepardV<DD>{q}); }
+void ShepardF(const ShepardArgs<float>& q) { drive_any(q.fr, ShepardV<DF>{q}); }
 
 const char* Target() { return hwy::TargetName(HWY_TARGET); }
 
@@ -569,10 +685,15 @@ HWY_AFTER_NAMESPACE();
 namespace boomsph {
 
 HWY_EXPORT(Density);
+HWY_EXPORT(DensityF);
 HWY_EXPORT(Force);
+HWY_EXPORT(ForceF);
 HWY_EXPORT(Fused);
+HWY_EXPORT(FusedF);
 HWY_EXPORT(Wall);
+HWY_EXPORT(WallF);
 HWY_EXPORT(Shepard);
+HWY_EXPORT(ShepardF);
 HWY_EXPORT(Target);
 
 namespace {
@@ -594,34 +715,72 @@ detail::Frame frame_of(const System& S) {
   return fr;
 }
 
-detail::DensityArgs density_args(System& S, const DensityFlags& f) {
+// The inputs of the passes in the precision they run: the arrays themselves (double), or float
+// copies of them (mixed precision, kept in the scratch between passes).
+template <class T>
+struct Inputs {
+  System& S;
+  const T* of(const std::vector<double>& v, int slot);
+};
+template <>
+const double* Inputs<double>::of(const std::vector<double>& v, int) { return v.data(); }
+template <>
+const float* Inputs<float>::of(const std::vector<double>& v, int slot) {
+  auto& f = S.scratch.single[static_cast<std::size_t>(slot)];
+  const std::size_t n = v.size();
+  f.resize(n);
+  float* out = f.data();
+  const double* in = v.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<float>(in[i]);
+  return out;
+}
+
+// the slots of the float copies
+enum Slot : int { kVx, kVy, kM, kV, kRho, kPh, kInvRho, kP, kMu, kMuWall, kQxx, kQxy, kQyy, kTr, kRxx, kRxy, kRyy,
+                  kGvx, kGvy, kCxx, kCxy, kCyy, kGrx, kGry, kSlots };
+
+template <class T>
+detail::DensityArgs<T> density_args(System& S, const DensityFlags& f) {
   Particles& P = S.P;
   Scratch& Q = S.scratch;
-  detail::DensityArgs q{};
+  Inputs<T> in{S};
+  detail::DensityArgs<T> q{};
   q.fr = frame_of(S);
-  q.vx = P.vx.data(), q.vy = P.vy.data(), q.m = P.mass.data(), q.V = Q.vol.data(), q.rho = P.rho.data();
-  q.ph = Q.phase.data();
-  q.drho = P.drho.data(), q.ws = P.wsum.data();
-  q.mxx = P.cxx.data(), q.mxy = P.cxy.data(), q.myy = P.cyy.data();
-  q.gxx = Q.gxx.data(), q.gxy = Q.gxy.data(), q.gyx = Q.gyx.data(), q.gyy = Q.gyy.data();
+  q.vx = in.of(P.vx, kVx), q.vy = in.of(P.vy, kVy), q.m = in.of(P.mass, kM), q.V = in.of(Q.vol, kV);
+  q.rho = in.of(P.rho, kRho), q.ph = in.of(Q.phase, kPh);
+  q.acc = Q.acc.data();
   q.ws_on = f.kernel_sum;
   q.diffusion = f.diffusion;
   q.two_dhc = 2.0 * S.model().delta_sph * S.K.h * S.c0;
   return q;
 }
 
-detail::ForceArgs force_args(System& S) {
+// with `reuse`, the copies the density arguments of the same pass made are used again
+template <class T>
+detail::ForceArgs<T> force_args(System& S, const detail::DensityArgs<T>* reuse = nullptr) {
   const Model& m = S.model();
   Particles& P = S.P;
   Scratch& Q = S.scratch;
-  detail::ForceArgs q{};
+  Inputs<T> in{S};
+  const bool kgc = m.kernel_correction, sps = P.turbulence;
+  detail::ForceArgs<T> q{};
   q.fr = frame_of(S);
-  q.vx = P.vx.data(), q.vy = P.vy.data(), q.m = P.mass.data(), q.V = Q.vol.data(), q.rho = P.rho.data();
-  q.inv_rho = Q.inv_rho.data(), q.p = P.p.data(), q.ph = Q.phase.data(), q.mu = Q.mu.data(), q.mu_wall = Q.mu_wall.data();
-  q.qxx = Q.qxx.data(), q.qxy = Q.qxy.data(), q.qyy = Q.qyy.data(), q.tr = Q.tr.data();
-  q.rxx = Q.rxx.data(), q.rxy = Q.rxy.data(), q.ryy = Q.ryy.data();
-  q.gvx = P.gvx.data(), q.gvy = P.gvy.data();
-  q.cxx = P.cxx.data(), q.cxy = P.cxy.data(), q.cyy = P.cyy.data();
+  if (reuse) {
+    q.vx = reuse->vx, q.vy = reuse->vy, q.m = reuse->m, q.V = reuse->V, q.rho = reuse->rho, q.ph = reuse->ph;
+  } else {
+    q.vx = in.of(P.vx, kVx), q.vy = in.of(P.vy, kVy), q.m = in.of(P.mass, kM), q.V = in.of(Q.vol, kV);
+    q.rho = in.of(P.rho, kRho), q.ph = in.of(Q.phase, kPh);
+  }
+  q.inv_rho = in.of(Q.inv_rho, kInvRho), q.p = in.of(P.p, kP), q.mu = in.of(Q.mu, kMu);
+  q.mu_wall = in.of(Q.mu_wall, kMuWall);
+  q.qxx = in.of(Q.qxx, kQxx);
+  if (kgc) {
+    q.qxy = in.of(Q.qxy, kQxy), q.qyy = in.of(Q.qyy, kQyy), q.tr = in.of(Q.tr, kTr);
+    q.cxx = in.of(P.cxx, kCxx), q.cxy = in.of(P.cxy, kCxy), q.cyy = in.of(P.cyy, kCyy);
+  }
+  if (sps) q.rxx = in.of(Q.rxx, kRxx), q.rxy = in.of(Q.rxy, kRxy), q.ryy = in.of(Q.ryy, kRyy);
+  q.gvx = in.of(P.gvx, kGvx), q.gvy = in.of(P.gvy, kGvy);
   q.ax = P.ax.data(), q.ay = P.ay.data(), q.fx = P.fx.data(), q.fy = P.fy.data();
   q.cp = m.interface_cp;
   q.ach = m.artificial_viscosity * S.c0 * S.K.h;
@@ -636,43 +795,63 @@ detail::ForceArgs force_args(System& S) {
   return q;
 }
 
+bool mixed(const System& S) { return S.model().precision == Model::Precision::Mixed; }
+
 }  // namespace
 
 long density_pass(System& S, const DensityFlags& f) {
-  const auto q = density_args(S, f);
-  return HWY_DYNAMIC_DISPATCH(Density)(q, f.correction, f.gradient);
+  if (mixed(S)) return HWY_DYNAMIC_DISPATCH(DensityF)(density_args<float>(S, f), f.correction, f.gradient);
+  return HWY_DYNAMIC_DISPATCH(Density)(density_args<double>(S, f), f.correction, f.gradient);
 }
 
 void force_pass(System& S) {
   const Model& m = S.model();
-  const auto q = force_args(S);
-  HWY_DYNAMIC_DISPATCH(Force)(q, m.kernel_correction, m.laminar_viscosity, m.smagorinsky_cs > 0);
+  const bool kgc = m.kernel_correction, lam = m.laminar_viscosity, sps = m.smagorinsky_cs > 0;
+  if (mixed(S)) HWY_DYNAMIC_DISPATCH(ForceF)(force_args<float>(S), kgc, lam, sps);
+  else HWY_DYNAMIC_DISPATCH(Force)(force_args<double>(S), kgc, lam, sps);
 }
 
 long fused_pass(System& S, const DensityFlags& f) {
-  const auto dq = density_args(S, f);
-  const auto fq = force_args(S);
-  return HWY_DYNAMIC_DISPATCH(Fused)(dq, fq, S.model().laminar_viscosity);
+  const Model& m = S.model();
+  const bool lam = m.laminar_viscosity;
+  if (mixed(S)) {
+    const auto dq = density_args<float>(S, f);
+    return HWY_DYNAMIC_DISPATCH(FusedF)(dq, force_args<float>(S, &dq), f.correction, lam, f.gradient);
+  }
+  const auto dq = density_args<double>(S, f);
+  return HWY_DYNAMIC_DISPATCH(Fused)(dq, force_args<double>(S, &dq), f.correction, lam, f.gradient);
 }
 
 void wall_sums_pass(System& S) {
   Particles& P = S.P;
   Scratch& Q = S.scratch;
-  detail::WallArgs q{};
-  q.fr = frame_of(S);
-  q.vx = P.vx.data(), q.vy = P.vy.data(), q.rho = P.rho.data(), q.p = P.p.data();
-  q.grx = Q.grx.data(), q.gry = Q.gry.data();
-  q.num = Q.wnum.data(), q.den = Q.wden.data(), q.ux = Q.wux.data(), q.uy = Q.wuy.data();
-  HWY_DYNAMIC_DISPATCH(Wall)(q);
+  auto run = [&](auto t) {
+    using T = decltype(t);
+    Inputs<T> in{S};
+    detail::WallArgs<T> q{};
+    q.fr = frame_of(S);
+    q.vx = in.of(P.vx, kVx), q.vy = in.of(P.vy, kVy), q.rho = in.of(P.rho, kRho), q.p = in.of(P.p, kP);
+    q.grx = in.of(Q.grx, kGrx), q.gry = in.of(Q.gry, kGry);
+    q.num = Q.wnum.data(), q.den = Q.wden.data(), q.ux = Q.wux.data(), q.uy = Q.wuy.data();
+    return q;
+  };
+  if (mixed(S)) HWY_DYNAMIC_DISPATCH(WallF)(run(0.0f));
+  else HWY_DYNAMIC_DISPATCH(Wall)(run(0.0));
 }
 
 void shepard_pass(System& S) {
   Scratch& Q = S.scratch;
-  detail::ShepardArgs q{};
-  q.fr = frame_of(S);
-  q.m = S.P.mass.data(), q.rho = S.P.rho.data(), q.ph = Q.phase.data();
-  q.num = Q.wnum.data(), q.den = Q.wden.data();
-  HWY_DYNAMIC_DISPATCH(Shepard)(q);
+  auto run = [&](auto t) {
+    using T = decltype(t);
+    Inputs<T> in{S};
+    detail::ShepardArgs<T> q{};
+    q.fr = frame_of(S);
+    q.m = in.of(S.P.mass, kM), q.rho = in.of(S.P.rho, kRho), q.ph = in.of(Q.phase, kPh);
+    q.num = Q.wnum.data(), q.den = Q.wden.data();
+    return q;
+  };
+  if (mixed(S)) HWY_DYNAMIC_DISPATCH(ShepardF)(run(0.0f));
+  else HWY_DYNAMIC_DISPATCH(Shepard)(run(0.0));
 }
 
 const char* pair_simd_target() { return HWY_DYNAMIC_DISPATCH(Target)(); }

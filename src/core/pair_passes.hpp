@@ -13,6 +13,7 @@
 // SSE4 and the one-lane scalar target) and chosen at run time (pair_simd_target names it); a
 // one-pair path is the scalar target. Results are the same with any number of threads; between
 // instruction sets the order of a's sum over its vector lanes differs, so the last bits may too.
+#include <cstddef>
 #include <cstdint>
 
 namespace boomsph {
@@ -27,14 +28,18 @@ struct DensityFlags {
   bool diffusion = false;   // delta-SPH
 };
 
-/// Pass 1 into P.drho, P.wsum, P.cxx/cxy/cyy (the moments M, not yet inverted) and the
-/// scratch velocity gradient; those arrays must be zero. Returns the pairs within the support.
+/// The sums of pass 1 a particle: drho/dt and the kernel sum, then, as the flags ask, the
+/// moments M (xx, xy, yy) and the velocity gradient (du/dx, du/dy, dv/dx, dv/dy).
+inline std::size_t density_record_size(const DensityFlags& f) { return 2 + (f.correction ? 3 : 0) + (f.gradient ? 4 : 0); }
+
+/// Pass 1 into the records scratch.acc (density_record_size(f) sums a particle, zero before).
+/// Returns the pairs within the support.
 long density_pass(System& S, const DensityFlags& f);
 /// Pass 2 into P.ax, P.ay (pair forces only; no gravity) and P.fx, P.fy (the reaction on solids);
 /// those arrays must be zero, and the scratch factors (vol, Q, tr, R/rho, mu) up to date.
 void force_pass(System& S);
-/// The Verlet scheme's pass: pass 1 (without correction matrix and velocity gradient) and pass 2
-/// at once.
+/// The Verlet scheme's pass: pass 1 (into scratch.acc) and pass 2 at once, the forces with the
+/// correction matrix and Reynolds stress of the previous pass.
 long fused_pass(System& S, const DensityFlags& f);
 /// The fluid around each solid particle, into scratch wnum, wden, wux, wuy (zero before):
 /// sum (p_f + rho_f (g - a_w).(r_w - r_f)) W, sum W, sum u_f W.

@@ -90,21 +90,18 @@ void update_neighbours(System& S, double hdt) {
 
 namespace {
 
-// Before pass 1: V = m/rho and the phase as a number; the sums of the pass zeroed.
+// Before pass 1: V = m/rho and the phase as a number; the pass's sums zeroed.
 void prepare_density(System& S, const DensityFlags& f) {
   Particles& P = S.P;
   Scratch& Q = S.scratch;
-  const std::size_t n = P.size();
-  Q.vol.resize(n), Q.phase.resize(n);
-  P.drho.resize(n), P.wsum.resize(n);
-  if (f.gradient) Q.gxx.resize(n), Q.gxy.resize(n), Q.gyx.resize(n), Q.gyy.resize(n);
+  const std::size_t n = P.size(), k = density_record_size(f);
+  Q.vol.resize(n), Q.phase.resize(n), Q.acc.resize(n * k);
+  double* acc = Q.acc.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Q.vol[i] = P.mass[i] / P.rho[i];
     Q.phase[i] = P.phase[i];
-    P.drho[i] = 0, P.wsum[i] = 0;
-    if (f.correction) P.cxx[i] = P.cxy[i] = P.cyy[i] = 0;
-    if (f.gradient) Q.gxx[i] = Q.gxy[i] = Q.gyx[i] = Q.gyy[i] = 0;
+    for (std::size_t j = 0; j < k; ++j) acc[i * k + j] = 0;
   }
 }
 
@@ -166,34 +163,45 @@ void add_gravity(System& S) {
     }
 }
 
-// After pass 1: the kernel sum with the particle's own term, and the correction matrix from its
-// moments (the identity for a solid or an ill-conditioned neighbourhood).
+// After pass 1, from the pass's sums: drho/dt, the kernel sum with the particle's own term, the
+// correction matrix from its moments (the identity for a solid or an ill-conditioned
+// neighbourhood) into P.cxx, cxy, cyy, and the velocity gradient into the scratch.
 void finish_density(System& S, const DensityFlags& f) {
   Particles& P = S.P;
-  const std::size_t n = P.size();
+  Scratch& Q = S.scratch;
+  const std::size_t n = P.size(), k = density_record_size(f);
   const double w0 = S.K.W(0.0);
-  const double* V = S.scratch.vol.data();
+  const double* V = Q.vol.data();
+  const double* acc = Q.acc.data();
+  P.drho.resize(n), P.wsum.resize(n);
+  if (f.gradient) Q.gxx.resize(n), Q.gxy.resize(n), Q.gyx.resize(n), Q.gyy.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
+    const double* r = acc + a * k;
     if (P.kind[a] != kFluid) {
       P.drho[a] = 0;
       P.wsum[a] = 1.0;
+      if (f.gradient) Q.gxx[a] = Q.gxy[a] = Q.gyx[a] = Q.gyy[a] = 0;
       continue;
     }
-    P.wsum[a] = f.kernel_sum ? P.wsum[a] + w0 * V[a] : 1.0;  // the kernel sum only feeds the free-surface rule
+    P.drho[a] = r[0];
+    P.wsum[a] = f.kernel_sum ? r[1] + w0 * V[a] : 1.0;  // the kernel sum only feeds the free-surface rule
+    std::size_t j = 2;
     if (f.correction) {
-      const auto L = terms::correction_matrix(P.cxx[a], P.cxy[a], P.cyy[a]);
+      const auto L = terms::correction_matrix(r[j], r[j + 1], r[j + 2]);
+      j += 3;
       P.cxx[a] = L.xx;
       P.cxy[a] = L.xy;
       P.cyy[a] = L.yy;
     }
+    if (f.gradient) Q.gxx[a] = r[j], Q.gxy[a] = r[j + 1], Q.gyx[a] = r[j + 2], Q.gyy[a] = r[j + 3];
   }
 }
 
-DensityFlags density_flags(const Model& m, bool fused) {
+DensityFlags density_flags(const Model& m) {
   DensityFlags f;
-  f.correction = !fused && m.kernel_correction;
-  f.gradient = !fused && m.smagorinsky_cs > 0;
+  f.correction = m.kernel_correction;
+  f.gradient = m.smagorinsky_cs > 0;
   f.kernel_sum = m.free_surface_beta > 0;
   f.diffusion = m.delta_sph != 0.0;
   return f;
@@ -237,7 +245,7 @@ void wall_pressures(System& S) {
 
 void density_rates(System& S) {
   const double t0 = omp_get_wtime();
-  const DensityFlags f = density_flags(S.model(), false);
+  const DensityFlags f = density_flags(S.model());
   prepare_density(S, f);
   S.pairs = density_pass(S, f);
   finish_density(S, f);
@@ -262,13 +270,16 @@ void fused_rates(System& S) {
   S.times.interaction += omp_get_wtime() - t0;
   wall_pressures(S);
   const double t1 = omp_get_wtime();
-  const DensityFlags f = density_flags(S.model(), true);
+  const DensityFlags f = density_flags(S.model());
+  // the forces use the correction matrix and the Reynolds stress of the previous pass, while this
+  // pass sums the moments of the next one and the velocity gradient
   prepare_density(S, f);
   prepare_forces(S);
   S.pairs = fused_pass(S, f);
   finish_density(S, f);
   add_gravity(S);
   S.forces();
+  update_turbulence(S);  // the Reynolds stress the next pass uses (kept in the state, for resume)
   S.times.interaction += omp_get_wtime() - t1;
   const double t2 = omp_get_wtime();
   sum_body_loads(S);

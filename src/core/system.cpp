@@ -78,7 +78,12 @@ std::size_t System::bytes() const {
          (s.vol.capacity() + s.phase.capacity() + s.qxx.capacity() + s.qxy.capacity() + s.qyy.capacity() +
           s.tr.capacity() + s.inv_rho.capacity() + s.mu.capacity() + s.mu_wall.capacity() + s.rxx.capacity() +
           s.rxy.capacity() + s.ryy.capacity() + s.grx.capacity() + s.gry.capacity() + s.wnum.capacity() +
-          s.wden.capacity() + s.wux.capacity() + s.wuy.capacity()) * 8;
+          s.wden.capacity() + s.wux.capacity() + s.wuy.capacity() + s.acc.capacity()) * 8 +
+         [&] {
+           std::size_t b = 0;
+           for (const auto& v : s.single) b += v.capacity() * 4;
+           return b;
+         }();
 }
 
 void System::step(double dt_cap) {

@@ -5,6 +5,7 @@
 // passes (passes.hpp) and the integrators (integrators.hpp) are the functions that act on it.
 // Nothing here is global: two systems can live side by side (a domain split along the flume,
 // one system a subdomain, is the plan for MPI).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -35,6 +36,8 @@ struct Scratch {
   std::vector<double> gxx, gxy, gyx, gyy;
   std::vector<std::uint32_t> order;   // the cell sort's permutation
   std::vector<double> wnum, wden, wux, wuy;  // sums over neighbours (wall pass, Shepard filter)
+  std::vector<double> acc;                   // the density pass's sums, a record a particle
+  std::array<std::vector<float>, 24> single;  // single-precision copies of a pass's inputs (mixed precision)
 };
 
 /// Wall-clock seconds spent in each part of the step, for summary.json.

@@ -371,6 +371,14 @@ Case build(const toml::table& root, const std::string& file) {
       c.phases[i].role = carriers == 1 && i == carrier ? PhaseRole::Carrier : PhaseRole::Oil;
   }
   {
+    Section s = top.sub("numerics");
+    const std::string pr = s.str("precision", "double");
+    if (pr == "double") c.precision = Model::Precision::Double;
+    else if (pr == "mixed") c.precision = Model::Precision::Mixed;
+    else s.fail("precision", fmt::format("must be \"double\" or \"mixed\" (got \"{}\")", pr));
+    s.finish();
+  }
+  {
     Section s = top.sub("physics");
     c.gravity = s.vec2("gravity", c.gravity, kMaxAccel);
     c.sound_speed = s.in_range("sound_speed", 0.0, 0.0, 1.0e5);
@@ -634,13 +642,6 @@ Case build(const toml::table& root, const std::string& file) {
   top.finish();
   if (c.fluids.empty() && !c.flume.enabled)
     top.fail_section("no fluid: add a [[fluid]] region or a [flume]");
-  if (c.scheme == Model::Scheme::Verlet) {
-    // the fused pass has no correction matrix or velocity gradient
-    const char* why = c.kernel_correction   ? "physics.kernel_correction = true (set it false)"
-                      : c.smagorinsky_cs > 0 ? "the Smagorinsky stress (set physics.smagorinsky_cs = 0)"
-                                             : nullptr;
-    if (why) top.sub("time").fail("scheme", fmt::format("\"verlet\" does not support {}; use \"position_verlet\"", why));
-  }
   if (c.output_interval > c.t_end) c.output_interval = c.t_end;
   return c;
 }
