@@ -97,7 +97,7 @@ std::string csv_row(const Simulation& sim, const OilTracker& oil) {
     const Boom* b = sim.boom();
     row += fmt::format(",{},{},{},{},{},{}", fmtnum(a.released), fmtnum(a.not_released), fmtnum(a.contained),
                        fmtnum(a.escaped), fmtnum(a.escaped_fraction), fmtnum(a.mass_error));
-    row += fmt::format(",{},{},{},{},{}", fmtnum(b->xc), fmtnum(b->yc), fmtnum(b->vy), fmtnum(b->fx), fmtnum(b->fy));
+    row += fmt::format(",{},{},{},{},{}", fmtnum(b->xc), fmtnum(b->yc), fmtnum(b->vy), fmtnum(b->fx), fmtnum(b->fluid_fy()));
   }
   return row;
 }
@@ -164,6 +164,11 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
     if (const Boom* b = sim.boom()) {
       j["boom_mass"] = b->mass;
       j["boom_draft"] = b->draft;
+      // the boom as designed (null under the earlier mid-float rule, where the particles give the mass)
+      const BoomDesign& d = b->design();
+      j["boom_buoyancy_ratio"] = d.legacy ? json(nullptr) : json(d.buoyancy_ratio);
+      j["boom_reserve_buoyancy"] = d.legacy ? json(nullptr) : json(d.reserve_buoyancy);
+      j["boom_design_waterline"] = d.float_draft;  // the still waterline's height above the float's bottom, at rest
       j["boom_x"] = b->xc;
       j["boom_y"] = b->yc;
       // the boom reached boom.x_end (false: time.end, a stop or a sinking boom ended the run

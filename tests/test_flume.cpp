@@ -11,6 +11,7 @@
 #include "flume/flap.hpp"
 #include "flume/inlet.hpp"
 #include "flume/simulation.hpp"
+#include "core/passes.hpp"
 #include "io/case_file.hpp"
 
 using namespace boomsph;
@@ -171,6 +172,89 @@ TEST(Flume, EveryComponentsStateRoundTrips) { expect_state_round_trips({}); }
 // the Verlet scheme with the full model: the correction matrix and the Reynolds stress it carries
 // from one pass to the next are part of the state
 TEST(Flume, EveryComponentsStateRoundTripsWithTheVerletScheme) { expect_state_round_trips({"time.scheme=\"verlet\""}); }
+
+// The physical boom (docs/model.md §3.7) is the same at every dx: its mass from B/W and the
+// geometry, M = rho (W H / (B/W) + L t) = 1000 (0.3 x 0.2 / 4 + 0.2 x 0.02) = 19 kg/m; its float
+// draws (M - rho L t) / (rho W) = 0.05 m, a quarter of its height; its reserve buoyancy is
+// rho g W (H - 0.05) = 441.45 N/m; its top stands 0.15 m above the still water (depth 0.6 m).
+TEST(Flume, PhysicalBoomIsTheSameAtEveryResolution) {
+  for (const char* dx : {"resolution.dx=0.05", "resolution.dx=0.025"}) {
+    const Simulation sim(small_flume({dx}));
+    const Boom& b = *sim.boom();
+    const BoomDesign& d = b.design();
+    EXPECT_FALSE(d.legacy);
+    EXPECT_NEAR(b.mass, 19.0, 1e-9) << dx;
+    EXPECT_NEAR(d.float_draft, 0.05, 1e-12) << dx;
+    EXPECT_NEAR(b.yc, 0.6 + 0.1 - 0.05, 1e-12) << dx;
+    EXPECT_NEAR(b.draft, 0.05 + 0.2, 1e-12) << dx;
+    EXPECT_NEAR(b.freeboard, 0.15, 1e-12) << dx;
+    EXPECT_NEAR(d.buoyancy_ratio, 4.0, 1e-12) << dx;
+    EXPECT_NEAR(d.reserve_buoyancy, 1000 * 9.81 * 0.3 * 0.15, 1e-9) << dx;
+    // the skirt's particles: two layers at either dx (0.02 m is thinner than both)
+    EXPECT_EQ(d.skirt_layers, 2) << dx;
+  }
+  // a skirt thicker than three spacings gets that many layers
+  const Simulation thick(small_flume({"resolution.dx=0.025", "boom.skirt_thickness=0.075"}));
+  EXPECT_EQ(thick.boom()->design().skirt_layers, 3);
+  // boom.mass instead of B/W: the float carries what the skirt does not
+  const Simulation heavy(small_flume({"boom.mass=34.0"}));
+  EXPECT_NEAR(heavy.boom()->design().float_draft, (34.0 - 4.0) / 300.0, 1e-12);
+  EXPECT_NEAR(heavy.boom()->design().buoyancy_ratio, 60.0 / 30.0, 1e-12);
+}
+
+// Under the earlier mid-float rule the mass comes from the particles below the float's
+// mid-height, so it changes with dx, and the float's centre starts on the waterline.
+TEST(Flume, MidFloatBoomComesFromItsParticles) {
+  const Simulation a(small_flume({"boom.mass_rule=\"mid_float\"", "resolution.dx=0.05"}));
+  const Simulation b(small_flume({"boom.mass_rule=\"mid_float\"", "resolution.dx=0.025"}));
+  EXPECT_TRUE(a.boom()->design().legacy);
+  EXPECT_NEAR(a.boom()->yc, 0.6, 1e-12);
+  // the float's lower half (0.3 x 0.1) and a skirt two particles thick (0.2 x 2 dx)
+  EXPECT_NEAR(a.boom()->mass, 1000 * (0.03 + 0.2 * 0.1), 0.05 * 50.0);
+  EXPECT_NEAR(b.boom()->mass, 1000 * (0.03 + 0.2 * 0.05), 0.05 * 40.0);
+  EXPECT_GT(a.boom()->mass - b.boom()->mass, 5.0);
+}
+
+// The pressure a body's particles carry (the extrapolation of Adami, Hu & Adams 2012) is that of
+// the fluid's pressure gradient rho (g - a): in free fall (a = g) a body's particles carry just
+// the fluid's pressure, wherever they sit; accelerating upward at g they carry twice the
+// hydrostatic difference they carry at rest.
+TEST(Flume, BodyParticlesCarryThePressureOfGravityLessTheirAcceleration) {
+  Simulation sim(small_flume({"boom.speed=0"}));
+  sim.step();  // the neighbour lists
+  System& S = sim.system();
+  Particles& P = S.P;
+  Boom& boom = const_cast<Boom&>(*sim.boom());
+  const double p0 = 5000.0;
+  auto pressures = [&](double ay) {
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.is_fluid(i)) P.p[i] = p0;
+    boom.acc_x = 0, boom.acc_y = ay, boom.acc_theta = 0;
+    wall_pressures(S);
+    std::vector<double> p;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.body[i] == boom.index()) p.push_back(P.p[i]);
+    return p;
+  };
+  const std::vector<double> rest = pressures(0.0), fall = pressures(-9.81), up = pressures(9.81);
+  int wetted = 0;
+  for (std::size_t k = 0; k < rest.size(); ++k) {
+    if (rest[k] == 0.0) continue;  // no fluid near it
+    ++wetted;
+    EXPECT_NEAR(fall[k], p0, 1e-9 * p0) << k;
+    EXPECT_NEAR(up[k] - p0, 2.0 * (rest[k] - p0), 1e-9 * p0) << k;
+  }
+  EXPECT_GT(wetted, 10);
+}
+
+// A point of a spinning body accelerates toward its centre at omega^2 r, plus alpha x r.
+TEST(Flume, RigidBodyPointAcceleration) {
+  Boom b(0, BoomDef{}, BoomDesign{}, {0.0, -9.81});
+  b.xc = 1.0, b.yc = 2.0, b.omega = 3.0, b.acc_theta = 0.5, b.acc_x = 0.1, b.acc_y = -0.2;
+  const Vec2 a = b.acceleration_at(1.5, 2.0);  // r = (0.5, 0)
+  EXPECT_NEAR(a[0], 0.1 - 9.0 * 0.5, 1e-12);
+  EXPECT_NEAR(a[1], -0.2 + 0.5 * 0.5, 1e-12);
+}
 
 TEST(Flume, AbsorberWeight) {
   AbsorberDef ab;

@@ -184,13 +184,17 @@ TEST(Sweep, EnvelopePicture) {
 
 TEST(Sweep, DraftAndFroudeNumber) {
   const std::string dir = std::string(BOOMSPH_SOURCE_DIR) + "/cases/paper/";
-  // heavy oil, skirt 0°: D = 0.40/2 + 0.75 = 0.95 m below the waterline
+  // heavy oil, skirt 0°, the physical boom at B/W = 4: the float draws 0.40/4 = 0.10 m, so the
+  // skirt's tip is D = 0.10 + 0.75 = 0.85 m below the waterline
   const Case heavy = load_case(dir + "fig5-u07.toml");
-  EXPECT_NEAR(boom_draft(heavy), 0.95, 1e-12);
-  EXPECT_NEAR(densimetric_froude(heavy, 0.36), 0.36 / std::sqrt(9.81 * 0.95 * (1 - 995.0 / 1000.0)), 1e-12);
+  EXPECT_NEAR(boom_draft(heavy), 0.85, 1e-12);
+  EXPECT_NEAR(densimetric_froude(heavy, 0.36), 0.36 / std::sqrt(9.81 * 0.85 * (1 - 995.0 / 1000.0)), 1e-12);
+  // the mid-float rule: D = 0.40/2 + 0.75 = 0.95 m
+  const Case mid = load_case(dir + "fig5-u07.toml", {"boom.mass_rule=\"mid_float\""});
+  EXPECT_NEAR(boom_draft(mid), 0.95, 1e-12);
   // light oil, skirt 10°: the tip rises by 0.75 (1 - cos 10°)
   const Case light = load_case(dir + "fig4-light.toml");
-  const double D = 0.2 + 0.75 * std::cos(10.0 * M_PI / 180.0);
+  const double D = 0.1 + 0.75 * std::cos(10.0 * M_PI / 180.0);
   EXPECT_NEAR(boom_draft(light), D, 1e-12);
   EXPECT_NEAR(densimetric_froude(light, 0.5), 0.5 / std::sqrt(9.81 * D * 0.15), 1e-12);
   // no oil lighter than water: no Froude number

@@ -219,11 +219,18 @@ TEST(Validation, DISABLED_DamBreakFront) {
 namespace {
 // A boom at rest (speed 0) in still water settles at its design waterline within one dx, with
 // the fluid's vertical force balancing its weight within 2% (averaged over the last second).
-TEST(Validation, BoomAtRestFloatsAtItsWaterline) {
-  const double dx = 0.05;
+// The physical boom at rest in still water (cases/validation/boom-rest.toml; docs/validation.md,
+// "Boom at rest"): float 0.30 m x 0.40 m, skirt 0.75 m x 0.02 m, B/W = 4, so M = 1000 (0.12 / 4 +
+// 0.015) = 45 kg/m. By Archimedes the float carries M less the neutrally buoyant skirt's 15 kg/m:
+// it draws 30 / (1000 x 0.30) = 0.10 m, and its centre rests at 1.5 + 0.20 - 0.10 = 1.60 m.
+// At two resolutions the time-averaged centre after the first second must lie within dx/4 of
+// it, and the vertical force (the fluid's on the boom as designed) must balance the weight
+// within 2%.
+void check_boom_at_rest(double dx) {
   const std::string out = vt::temp_dir("boomrest");
   ASSERT_EQ(vt::boomsph("run " + vt::source("cases/validation/boom-rest.toml") + " --out " + out +
-                        " --no-progress --set resolution.dx=0.05 --set time.end=2.5 --set time.output_interval=0.02"),
+                        " --no-progress --set resolution.dx=" + std::to_string(dx) +
+                        " --set time.end=2.5 --set time.output_interval=0.02 --set output.snapshots=false"),
             0);
   const auto csv = vt::read_csv(out + "/timeseries.csv");
   const int ct = csv.col("t"), cy = csv.col("boom_y"), cf = csv.col("boom_fy");
@@ -233,17 +240,24 @@ TEST(Validation, BoomAtRestFloatsAtItsWaterline) {
   const auto k = s.find("\"boom_mass\":");
   ASSERT_NE(k, std::string::npos);
   const double mass = std::stod(s.substr(k + 12));
-  double fsum = 0;
+  EXPECT_NEAR(mass, 45.0, 1e-9);
+  const double y_rest = 1.5 + 0.2 - (mass - 1000.0 * 0.75 * 0.02) / (1000.0 * 0.30);
+  double fsum = 0, ysum = 0;
   int n = 0;
   for (const auto& r : csv.rows) {
-    EXPECT_NEAR(r[static_cast<std::size_t>(cy)], 1.5, dx) << "t = " << r[static_cast<std::size_t>(ct)];
-    if (r[static_cast<std::size_t>(ct)] >= 1.5) {
+    EXPECT_NEAR(r[static_cast<std::size_t>(cy)], y_rest, dx) << "t = " << r[static_cast<std::size_t>(ct)];
+    if (r[static_cast<std::size_t>(ct)] >= 1.0) {
       fsum += r[static_cast<std::size_t>(cf)];
+      ysum += r[static_cast<std::size_t>(cy)];
       ++n;
     }
   }
   ASSERT_GT(n, 10);
-  EXPECT_NEAR(fsum / n / (mass * 9.81), 1.0, 0.02) << "buoyancy / weight";
+  EXPECT_NEAR(ysum / n, y_rest, 0.25 * dx) << "time-averaged centre, dx = " << dx;
+  EXPECT_NEAR(fsum / n / (mass * 9.81), 1.0, 0.02) << "buoyancy / weight, dx = " << dx;
   std::filesystem::remove_all(out);
 }
+
+TEST(Validation, BoomAtRestFloatsAtItsWaterline) { check_boom_at_rest(0.05); }
+TEST(Validation, BoomAtRestFloatsAtItsWaterlineFiner) { check_boom_at_rest(0.035); }
 }  // namespace

@@ -221,11 +221,12 @@ void wall_pressures(System& S) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Q.wnum[i] = Q.wden[i] = Q.wux[i] = Q.wuy[i] = 0;
-    // the pressure a body's particle carries is that of g minus the body's acceleration
+    // the pressure a body's particle carries is that of g minus the particle's acceleration
     const int k = P.body[i];
     const RigidBody* b = k >= 0 ? bodies[static_cast<std::size_t>(k)] : nullptr;
-    Q.grx[i] = m.gravity[0] - (b ? b->acc_x : 0.0);
-    Q.gry[i] = m.gravity[1] - (b ? b->acc_y : 0.0);
+    const Vec2 a = b ? b->acceleration_at(P.x[i], P.y[i]) : Vec2{0.0, 0.0};
+    Q.grx[i] = m.gravity[0] - a[0];
+    Q.gry[i] = m.gravity[1] - a[1];
   }
   wall_sums_pass(S);
   const bool extrapolate_p = m.wall_pressure == Model::WallPressure::Extrapolated;

@@ -23,11 +23,12 @@ void RigidBody::place_particles(System& S) const {
 double RigidBody::max_speed(const System&) const { return std::hypot(vx, vy); }
 
 void RigidBody::save(ArchiveWriter& w) const {
-  for (double v : {xc, yc, theta, vx, vy, omega, fx, fy, torque}) w.pod(v);
+  for (double v : {xc, yc, theta, vx, vy, omega, fx, fy, torque, acc_x, acc_y, acc_theta}) w.pod(v);
 }
 
 void RigidBody::load(ArchiveReader& r) {
-  for (double* v : {&xc, &yc, &theta, &vx, &vy, &omega, &fx, &fy, &torque}) *v = r.pod<double>();
+  for (double* v : {&xc, &yc, &theta, &vx, &vy, &omega, &fx, &fy, &torque, &acc_x, &acc_y, &acc_theta})
+    *v = r.pod<double>();
 }
 
 }  // namespace boomsph

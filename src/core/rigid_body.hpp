@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/component.hpp"
+#include "core/vec.hpp"
 
 namespace boomsph {
 
@@ -21,9 +22,14 @@ public:
   double vx = 0, vy = 0, omega = 0;
   double mass = 0, inertia = 0;
   double fx = 0, fy = 0, torque = 0;  // fluid force on the body, eq. (22)
-  // acceleration of its reference point (m/s^2), as its motion last set it: the pressure its
-  // particles carry for the fluid is that of g - a (wall_pressures)
-  double acc_x = 0, acc_y = 0;
+  // acceleration of its reference point (m/s^2) and angular acceleration (1/s^2), as its motion
+  // last set them: the pressure its particles carry for the fluid is that of g - a (wall_pressures)
+  double acc_x = 0, acc_y = 0, acc_theta = 0;
+  /// The acceleration of the body's point at (x, y): a + alpha x r - omega^2 r, r from (xc, yc).
+  Vec2 acceleration_at(double x, double y) const {
+    const double rx = x - xc, ry = y - yc;
+    return {acc_x - acc_theta * ry - omega * omega * rx, acc_y + acc_theta * rx - omega * omega * ry};
+  }
   std::size_t particles = 0;
 
   /// Place its particles (position and velocity) from the pose: x = xc + R(theta) l,

@@ -10,10 +10,55 @@
 
 namespace boomsph {
 
-Boom::Boom(int index, const BoomDef& def, Vec2 gravity) : RigidBody(index, "boom"), def_(def), g_(gravity[1]) {
+BoomDesign boom_design(const Case& c) {
+  const BoomDef& b = c.boom;
+  BoomDesign d;
+  const int w = c.carrier_phase();
+  const double rho = w >= 0 ? c.phases[static_cast<std::size_t>(w)].rho0 : 1000.0;
+  const double g = std::hypot(c.gravity[0], c.gravity[1]);
+  const double a = b.skirt_angle_deg * std::numbers::pi / 180.0;
+  const double H = b.float_height, W = b.float_width;
+  // the earlier rule (also for a custom shape, which has no float to size): the float's centre at
+  // the still waterline, the mass boom.mass or from the particles
+  d.legacy = b.mass_rule == BoomDef::MassRule::MidFloat || !b.shapes.empty();
+  d.from_particles = d.legacy && !(b.mass > 0);
+  d.skirt_layers = b.layers > 0 ? b.layers
+                   : b.mass_rule == BoomDef::MassRule::MidFloat
+                       ? 2
+                       : std::max(2, static_cast<int>(std::lround(b.skirt_thickness / c.dx)));
+  d.skirt_volume = b.skirt_length * b.skirt_thickness;
+  d.skirt_particle_volume = b.skirt_length * d.skirt_layers * c.dx;
+  // the lowest point below the float's centre
+  double lowest = 0.5 * H + std::max(0.0, b.skirt_length) * std::cos(a);
+  if (!b.shapes.empty()) {
+    lowest = 0;
+    for (const auto& poly : b.shapes)
+      for (const auto& p : poly) lowest = std::max(lowest, -p[1]);
+  }
+  if (d.legacy) {
+    d.mass = d.from_particles ? 0.0 : b.mass;
+    d.float_draft = 0.5 * H;
+    d.y_centre = b.waterline;
+  } else {
+    // the mass floats the float at the draft its part of the weight asks (the skirt neutrally buoyant)
+    d.mass = b.mass > 0 ? b.mass : rho * (W * H / b.buoyancy_ratio + d.skirt_volume);
+    d.float_draft = (d.mass - rho * d.skirt_volume) / (rho * W);
+    d.y_centre = b.waterline + 0.5 * H - d.float_draft;
+    d.buoyancy_ratio = rho * W * H / (d.mass - rho * d.skirt_volume);
+    d.reserve_buoyancy = rho * g * W * (H - d.float_draft);
+    if (b.skirt_length > 0) d.buoyancy_correction = rho * g * (d.skirt_particle_volume - d.skirt_volume);
+  }
+  d.draft = lowest - (d.y_centre - b.waterline);
+  d.freeboard = (d.y_centre + 0.5 * H) - b.waterline;
+  return d;
+}
+
+Boom::Boom(int index, const BoomDef& def, const BoomDesign& design, Vec2 gravity)
+    : RigidBody(index, "boom"), def_(def), design_(design), g_(gravity[1]) {
   xc = def.x0;
-  yc = def.waterline;
-  y_design = def.waterline;
+  yc = design.y_centre + def.heave_offset;
+  y_design = design.y_centre;
+  freeboard = design.freeboard;
 }
 
 std::size_t Boom::add_particles(Particles& P, double dx, double rho_wall, const std::string& where) const {
@@ -39,11 +84,14 @@ std::size_t Boom::add_particles(Particles& P, double dx, double rho_wall, const 
       const double nx_ = std::cos(a), ny_ = std::sin(a);
       const long n = std::max(1L, std::lround(bd.skirt_length / dx));
       const double step = bd.skirt_length / static_cast<double>(n);
-      for (int k = 0; k < bd.layers; ++k) {
-        const double off = (k - 0.5 * (bd.layers - 1)) * dx;
-        for (long i = 0; i < n; ++i) {
-          const double s = (static_cast<double>(i) + 0.5) * step;
-          add_local(tx * s + nx_ * off, -0.5 * bd.float_height + ty * s + ny_ * off);
+      {
+        const int layers = design_.skirt_layers;
+        for (int k = 0; k < layers; ++k) {
+          const double off = (k - 0.5 * (layers - 1)) * dx;
+          for (long i = 0; i < n; ++i) {
+            const double s = (static_cast<double>(i) + 0.5) * step;
+            add_local(tx * s + nx_ * off, -0.5 * bd.float_height + ty * s + ny_ * off);
+          }
         }
       }
     }
@@ -67,14 +115,25 @@ void Boom::set_mass_and_geometry(const Particles& P, std::size_t start, double d
     lymax = std::max(lymax, P.ly[i]);
     lxmax = std::max(lxmax, P.lx[i]);
   }
-  mass = def_.mass > 0 ? def_.mass : rho_water * vol;
-  draft = -(lymin - 0.5 * dx);
-  x_trail_local = lxmax + 0.5 * dx;
-  y_skirt_local = lymin - 0.5 * dx;
-  y_top_local = lymax + 0.5 * dx;
+  mass = design_.from_particles ? rho_water * vol : design_.mass;
+  if (design_.legacy) {
+    // the extents of the particles
+    draft = -(lymin - 0.5 * dx);
+    x_trail_local = lxmax + 0.5 * dx;
+    y_skirt_local = lymin - 0.5 * dx;
+    y_top_local = lymax + 0.5 * dx;
+  } else {
+    // the extents of the boom as designed, the same at every dx
+    const double a = def_.skirt_angle_deg * std::numbers::pi / 180.0, L = std::max(0.0, def_.skirt_length);
+    draft = design_.draft;
+    x_trail_local = std::max(0.5 * def_.float_width, L * std::sin(a) + 0.5 * def_.skirt_thickness);
+    y_skirt_local = -0.5 * def_.float_height - L * std::cos(a);
+    y_top_local = 0.5 * def_.float_height;
+  }
   double I = 0;
   for (std::size_t i = start; i < P.size(); ++i) I += (P.lx[i] * P.lx[i] + P.ly[i] * P.ly[i]);
   inertia = I * mass / static_cast<double>(P.size() - start);
+  if (design_.legacy) freeboard = y_top_local;  // the float's centre at the waterline
 }
 
 double Boom::tow_position(double x0, double U, double ramp, double t) {
@@ -89,8 +148,14 @@ double Boom::tow_speed(double U, double ramp, double t) {
 }
 
 void Boom::kick(System& S, double dt) {
-  if (def_.free_heave) vy += dt * (fy / mass + g_);
-  if (def_.free_rotation) omega += dt * (torque / inertia);
+  if (def_.free_heave) {
+    acc_y = fluid_fy() / mass + g_;
+    vy += dt * acc_y;
+  }
+  if (def_.free_rotation) {
+    acc_theta = torque / inertia;
+    omega += dt * acc_theta;
+  }
   place_particles(S);
 }
 
@@ -98,6 +163,7 @@ void Boom::drift(System& S, double dt) {
   const double t1 = S.t + dt;
   xc = tow_position(def_.x0, def_.speed, def_.ramp, t1);
   vx = -tow_speed(def_.speed, def_.ramp, t1);
+  acc_x = def_.ramp > 0 && t1 < def_.ramp ? -def_.speed / def_.ramp : 0.0;  // the tow's ramp
   if (def_.free_heave) yc += dt * vy;
   if (def_.free_rotation) theta += dt * omega;
   place_particles(S);

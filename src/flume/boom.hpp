@@ -9,17 +9,50 @@ namespace boomsph {
 
 struct Particles;
 
+/// The boom as designed, in physical units, the same at every resolution (docs/model.md §3.7):
+/// its mass from the buoyancy-to-weight ratio B/W (the float's full displacement over the boom's
+/// weight in water, the skirt counted as neutrally buoyant, as a ballasted fabric skirt nearly
+/// is), or boom.mass as given; the float then draws H / (B/W) at rest. The skirt's particles
+/// are at least two layers thick (the kernel resolves no thinner plate), so they displace more
+/// water than the physical skirt: the boom carries that difference as a constant downward force,
+/// and its buoyancy, waterline and mass stay those of the physical boom at every dx. Under the
+/// earlier rule (boom.mass_rule = "mid_float", and for a custom shape without boom.mass) the mass
+/// comes from the particles instead and the float's centre sits at the waterline.
+struct BoomDesign {
+  double mass = 0;              // kg per metre (0 when from_particles)
+  double skirt_volume = 0;      // m^2 per metre: skirt_length x skirt_thickness
+  double float_draft = 0;       // the float's bottom below the still waterline at rest, m
+  double y_centre = 0;          // the float centre's height at rest
+  double draft = 0;             // the lowest point (the skirt's tip) below the still waterline at rest
+  double freeboard = 0;         // the top above the still waterline at rest
+  double buoyancy_ratio = 0;    // B/W of the boom as designed
+  double reserve_buoyancy = 0;  // N per metre: what more the float can carry before it goes under
+  int skirt_layers = 2;         // the skirt's particle layers at this dx (at least two)
+  double skirt_particle_volume = 0;  // m^2 per metre the skirt's particles displace
+  double buoyancy_correction = 0;    // N per metre, down: the water the particles displace beyond the skirt
+  bool legacy = false;          // the earlier rule: the float's centre at the waterline
+  bool from_particles = false;  // ... and the mass from the particles
+};
+
+/// The design of a case's boom (its gravity, water density and dx).
+BoomDesign boom_design(const Case& c);
+
 class Boom : public RigidBody {
 public:
-  Boom(int index, const BoomDef& def, Vec2 gravity);
+  Boom(int index, const BoomDef& def, const BoomDesign& design, Vec2 gravity);
   /// Append the boom's particles (kind Body, body-frame coordinates in lx, ly, origin at the
-  /// float's centre): the float a filled rectangle, the skirt a plate of `layers` particles
-  /// hanging from the float's bottom at the skirt angle; or the custom shapes. Returns how many.
+  /// float's centre): the float a filled rectangle, the skirt a plate of design.skirt_layers
+  /// particles hanging from the float's bottom at the skirt angle; or the custom shapes. Returns
+  /// how many.
   std::size_t add_particles(Particles& P, double dx, double rho_wall, const std::string& where) const;
-  /// Its mass, inertia and geometry from its particles (first: the index of its first one);
-  /// mass: boom.mass if set, else rho_water times the particle volume below the design
-  /// waterline (the float's mid-height).
+
+  /// Its mass, inertia and extents (first: the index of its first particle): from the design, or,
+  /// under the earlier rule, rho_water times the particle volume below the float's mid-height.
   void set_mass_and_geometry(const Particles& P, std::size_t first, double dx, double rho_water);
+  const BoomDesign& design() const { return design_; }
+  /// The fluid's vertical force on the boom as designed: on its particles, less the buoyancy of
+  /// the water the skirt's particles displace beyond the physical skirt.
+  double fluid_fy() const { return fy - design_.buoyancy_correction; }
 
   void kick(System& S, double dt) override;
   void drift(System& S, double dt) override;
@@ -33,10 +66,12 @@ public:
   double draft = 0;          // depth of the lowest point below the design waterline
   double x_trail_local = 0;  // largest body-frame x (trailing edge)
   double y_skirt_local = 0;  // body-frame y of the skirt's lowest point
-  double y_top_local = 0;    // body-frame y of the boom's highest point (its freeboard at rest)
+  double y_top_local = 0;    // body-frame y of the boom's highest point
+  double freeboard = 0;      // the top above the still waterline at rest
 
 private:
   BoomDef def_;
+  BoomDesign design_;
   double g_;  // vertical gravity (m/s^2, negative down)
 };
 

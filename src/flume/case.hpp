@@ -85,15 +85,22 @@ struct BoomDef {
   bool enabled = false;
   double x0 = 13.0;          // float centre at start
   double float_width = 0.30, float_height = 0.40, skirt_length = 0.75;
+  double skirt_thickness = 0.02;  // m, physical; its particle layers follow from it and dx
   double skirt_angle_deg = 0.0;
   double speed = 0.7;        // towing speed toward -x
   double ramp = 0.5;         // ramp-up time
-  double mass = -1;          // kg per metre; <0: waterline at float mid-height
-  double waterline = -1;     // y of still water for the auto mass (default: flume depth)
+  // the mass: from the buoyancy-to-weight ratio (the float's full displacement over the boom's
+  // weight in water, the skirt neutrally buoyant), or boom.mass as given, or (the earlier rule,
+  // "mid_float") rho_w times the particle volume below the float's mid-height
+  enum class MassRule { BuoyancyRatio, MidFloat } mass_rule = MassRule::BuoyancyRatio;
+  double buoyancy_ratio = 4.0;
+  double mass = -1;          // kg per metre; <0: from the rule
+  double waterline = -1;     // y of still water (default: flume depth)
   double x_end = 3.0;        // the run ends when the boom centre reaches this x
   bool free_heave = true;
   bool free_rotation = false;
-  int layers = 2;
+  double heave_offset = 0;   // m: the centre starts this far above its rest position
+  int layers = -1;           // skirt particle layers; <0: from skirt_thickness and dx (2 under mid_float)
   std::vector<Polygon> shapes;  // custom shape (body frame, origin at the float's centre)
 };
 

@@ -32,7 +32,11 @@ void Flap::motion(const WaveMakerDef& w, double t, double& th, double& om_t) {
 }
 
 void Flap::drift(System& S, double dt) {
-  motion(def_, S.t + dt, theta, omega);
+  const double t1 = S.t + dt;
+  motion(def_, t1, theta, omega);
+  // theta'' of theta = -A sin(omega t)
+  const double A = def_.amplitude_deg * std::numbers::pi / 180.0, om = 2.0 * std::numbers::pi / def_.period;
+  acc_theta = A * om * om * std::sin(om * t1);
   place_particles(S);
 }
 

@@ -47,7 +47,7 @@ void OilTracker::update(const Simulation& sim) {
   const double y_float_bottom = b->yc - 0.5 * c.boom.float_height;
   const double t = sim.time();
   {
-    const double depth = c.failure.submergence >= 0 ? c.failure.submergence : b->y_top_local;
+    const double depth = c.failure.submergence >= 0 ? c.failure.submergence : b->freeboard;
     const bool under = b->yc + b->y_top_local < c.boom.waterline - depth;
     if (!under) under_since_ = -1;
     else if (under_since_ < 0) under_since_ = t;

@@ -278,8 +278,11 @@ double choose_sound_speed(const Case& c, const Particles& P) {
 }
 
 /// Hydrostatic initial density: in columns of width dx, the pressure of the particles above,
-/// rho = rho0 + p / c^2, and the mass rho dx^2.
-void hydrostatic_init(const Case& c, Particles& P, double c0) {
+/// rho = rho0 + p / c^2, and the mass rho dx^2. A column whose top lies below the still-water
+/// level (under a floating body, or below a skirt) starts with the pressure of the water that body
+/// displaces, rho_w g (still level - top): a body at rest at its design waterline is in equilibrium
+/// with the water around it.
+void hydrostatic_init(const Case& c, Particles& P, double c0, double still_level) {
   const double g = -c.gravity[1];
   if (!c.hydrostatic_init || g <= 0) {
     for (std::size_t i = 0; i < P.size(); ++i)
@@ -291,9 +294,11 @@ void hydrostatic_init(const Case& c, Particles& P, double c0) {
   for (std::size_t i = 0; i < P.size(); ++i)
     if (P.is_fluid(i)) cols[std::lround(std::floor(P.x[i] / dx))].push_back(i);
   const double c2 = c0 * c0;
+  const int w = c.carrier_phase();
+  const double rho_w = c.phases[static_cast<std::size_t>(w >= 0 ? w : 0)].rho0;
   for (auto& [k, v] : cols) {
     std::sort(v.begin(), v.end(), [&](std::size_t a, std::size_t b) { return P.y[a] > P.y[b]; });
-    double p_above = 0;
+    double p_above = std::max(0.0, rho_w * g * (still_level - (P.y[v.front()] + 0.5 * dx)));
     for (std::size_t i : v) {
       const double r0 = c.phases[static_cast<std::size_t>(P.phase[i])].rho0;
       const double p = p_above + 0.5 * r0 * g * dx;
@@ -368,7 +373,7 @@ Simulation::Simulation(const Case& c) : case_(c) {
   }
   if (case_.boom.enabled) {
     const BoomDef& bd = case_.boom;
-    boom = std::make_unique<Boom>(nbodies++, bd, case_.gravity);
+    boom = std::make_unique<Boom>(nbodies++, bd, boom_design(case_), case_.gravity);
     const std::size_t start = P.size();
     if (boom->add_particles(P, dx, rho_wall, case_.file + ": key 'boom.shape'") == 0)
       throw CaseError(fmt::format("{}: key '{}': the boom shape holds no particle at dx = {}", case_.file,
@@ -402,7 +407,7 @@ Simulation::Simulation(const Case& c) : case_(c) {
       if (P.is_fluid(i)) ymax = std::max(ymax, P.y[i]);
     return ymax + 0.5 * dx;
   }();
-  hydrostatic_init(case_, P, c0);
+  hydrostatic_init(case_, P, c0, still_level_);
   const Box domain = domain_of(case_, P, 2.0 * case_.h());
   try {
     sys_ = std::make_unique<System>(static_cast<const Model&>(case_), std::move(P), domain, c0);

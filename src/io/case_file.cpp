@@ -587,16 +587,42 @@ Case build(const toml::table& root, const std::string& file) {
       b.skirt_angle_deg = s.in_range("skirt_angle", 0.0, -80.0, 80.0);
       b.speed = s.in_range("speed", 0.7, -20.0, 20.0);
       b.ramp = s.nonneg("ramp", 0.5);
+      b.skirt_thickness = s.in_range("skirt_thickness", 0.02, 1e-4, 10.0);
+      {
+        const std::string rule = s.str("mass_rule", "buoyancy_ratio");
+        if (rule == "buoyancy_ratio") b.mass_rule = BoomDef::MassRule::BuoyancyRatio;
+        else if (rule == "mid_float") b.mass_rule = BoomDef::MassRule::MidFloat;
+        else s.fail("mass_rule", fmt::format("must be \"buoyancy_ratio\" or \"mid_float\" (got \"{}\")", rule));
+      }
+      b.buoyancy_ratio = s.num("buoyancy_ratio", 4.0);
+      if (!(b.buoyancy_ratio > 1.0 && b.buoyancy_ratio <= 1000.0))
+        s.fail("buoyancy_ratio", fmt::format("must be > 1 and at most 1000 (got {}): at B/W = 1 the float carries the "
+                                             "boom only when fully submerged",
+                                             b.buoyancy_ratio));
       b.mass = s.num("mass", -1);
       if (s.has("mass") && !(b.mass > 0)) s.fail("mass", "must be > 0 (kg per metre)");
+      if (s.has("mass") && s.has("buoyancy_ratio"))
+        s.fail("mass", "give boom.mass or boom.buoyancy_ratio, not both");
       b.waterline = s.coord("waterline", c.flume.depth);
       b.x_end = s.coord("x_end", 3.0);
       b.free_heave = s.boolean("free_heave", true);
       b.free_rotation = s.boolean("free_rotation", false);
-      b.layers = static_cast<int>(s.integer("layers", 2, 1, 10));
+      b.heave_offset = s.in_range("heave_offset", 0.0, -10.0, 10.0);
+      b.layers = s.has("layers") ? static_cast<int>(s.integer("layers", 2, 1, 10)) : -1;
       for (auto& sh : s.tables("shape", 100)) {
         b.shapes.push_back(sh.points("polygon", 3));
         sh.finish();
+      }
+      if (b.mass > 0 && b.mass_rule == BoomDef::MassRule::BuoyancyRatio && b.shapes.empty()) {
+        // the float must carry the part of the mass the neutrally buoyant skirt does not
+        const int w = c.carrier_phase();
+        const double rho = w >= 0 ? c.phases[static_cast<std::size_t>(w)].rho0 : 1000.0;
+        const double skirt = rho * b.skirt_length * b.skirt_thickness;
+        // (a mass the float cannot carry is allowed: the boom sinks, a failure by submergence)
+        if (!(b.mass > skirt))
+          s.fail("mass", fmt::format("{} kg/m is no more than the neutrally buoyant skirt's {:.4g} kg/m: the float "
+                                     "would carry nothing and stand out of the water",
+                                     b.mass, skirt));
       }
       if (b.x0 - b.float_width < 0 || b.x0 + b.float_width > c.flume.length)
         s.fail("x0", fmt::format("the boom at x0 = {} lies outside the flume [0, {}]", b.x0, c.flume.length));

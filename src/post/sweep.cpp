@@ -13,6 +13,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "flume/boom.hpp"
 #include "post/cairo_canvas.hpp"
 #include "io/case_file.hpp"
 #include "core/errors.hpp"
@@ -447,18 +448,9 @@ void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunO
 // ---------- draft and Froude number ----------
 
 double boom_draft(const Case& c) {
-  const BoomDef& b = c.boom;
-  if (!b.enabled) return 0;
-  // the boom's reference point (the float's centre) starts at the still waterline
-  double lowest = 0;
-  if (b.shapes.empty()) {
-    const double a = b.skirt_angle_deg * std::numbers::pi / 180.0;
-    lowest = -0.5 * b.float_height - std::max(0.0, b.skirt_length) * std::cos(a);
-  } else {
-    for (const auto& poly : b.shapes)
-      for (const auto& p : poly) lowest = std::min(lowest, p[1]);
-  }
-  return -lowest;
+  if (!c.boom.enabled) return 0;
+  // the depth of its lowest point below the still water at rest
+  return boom_design(c).draft;
 }
 
 double densimetric_froude(const Case& c, double speed) {
