@@ -1,9 +1,13 @@
 // The flume's components: the flap, the boom, the inlet and the absorber through their hooks,
-// with either integrator, and their checkpoint state.
+// with either integrator, and their checkpoint state; and the two case sets of the paper's runs.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/archive.hpp"
 #include "flume/absorber.hpp"
@@ -187,4 +191,78 @@ TEST(Flume, AbsorberWeight) {
   EXPECT_EQ(ab.weight(13.0), 0.0);
 }
 
+}  // namespace
+
+namespace {
+// The two case sets (docs/model.md §6): cases/consistent/ holds the same runs as cases/paper/,
+// file for file, and differs from it only in the interface terms.
+TEST(CaseSets, ConsistentSetIsThePaperSetWithTheConvergingInterfaceTerms) {
+  namespace fs = std::filesystem;
+  const fs::path paper = fs::path(BOOMSPH_SOURCE_DIR) / "cases" / "paper";
+  const fs::path consistent = fs::path(BOOMSPH_SOURCE_DIR) / "cases" / "consistent";
+  std::vector<std::string> a, b;
+  for (const auto& e : fs::directory_iterator(paper)) a.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(consistent)) b.push_back(e.path().filename().string());
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  EXPECT_EQ(a.size(), 8u);
+  EXPECT_EQ(a, b) << "the same eight files in both sets";
+  for (const auto& f : a) {
+    SCOPED_TRACE(f);
+    const Case p = load_case((paper / f).string()), c = load_case((consistent / f).string());
+    // the paper's terms as printed
+    EXPECT_EQ(p.interface_viscosity, Model::InterfaceViscosity::Sum);
+    EXPECT_EQ(p.interface_term, Model::InterfaceTerm::Paper);
+    EXPECT_EQ(p.interface_cp, 0.2);
+    EXPECT_EQ(p.pressure_form, Model::PressureForm::Paper);
+    // the consistent model's (docs/validation.md, "Oil drift" and "Two-layer column")
+    EXPECT_EQ(c.interface_viscosity, Model::InterfaceViscosity::Harmonic);
+    EXPECT_EQ(c.interface_cp, 0.0);
+    EXPECT_EQ(c.pressure_form, Model::PressureForm::Paper);
+    // everything else the same
+    EXPECT_EQ(c.name, p.name);
+    EXPECT_EQ(c.dx, p.dx);
+    EXPECT_EQ(c.h_over_dx, p.h_over_dx);
+    EXPECT_EQ(c.kernel, p.kernel);
+    ASSERT_EQ(c.phases.size(), p.phases.size());
+    for (std::size_t i = 0; i < p.phases.size(); ++i) {
+      EXPECT_EQ(c.phases[i].name, p.phases[i].name);
+      EXPECT_EQ(c.phases[i].rho0, p.phases[i].rho0);
+      EXPECT_EQ(c.phases[i].nu, p.phases[i].nu);
+      EXPECT_EQ(c.phases[i].role, p.phases[i].role);
+    }
+    EXPECT_EQ(c.shepard_interval, p.shepard_interval);
+    EXPECT_EQ(c.free_surface_beta, p.free_surface_beta);
+    EXPECT_EQ(c.smagorinsky_cs, p.smagorinsky_cs);
+    EXPECT_EQ(c.wall_pressure, p.wall_pressure);
+    EXPECT_EQ(c.wall_no_slip, p.wall_no_slip);
+    EXPECT_EQ(c.kernel_correction, p.kernel_correction);
+    EXPECT_EQ(c.scheme, p.scheme);
+    EXPECT_EQ(c.t_end, p.t_end);
+    EXPECT_EQ(c.output_interval, p.output_interval);
+    EXPECT_EQ(c.picture_times, p.picture_times);
+    EXPECT_EQ(c.zoom, p.zoom);
+    EXPECT_EQ(c.flume.length, p.flume.length);
+    EXPECT_EQ(c.flume.depth, p.flume.depth);
+    EXPECT_EQ(c.flume.wall_height, p.flume.wall_height);
+    EXPECT_EQ(c.wavemaker.amplitude_deg, p.wavemaker.amplitude_deg);
+    EXPECT_EQ(c.wavemaker.period, p.wavemaker.period);
+    EXPECT_EQ(c.absorber.x0, p.absorber.x0);
+    EXPECT_EQ(c.absorber.x1, p.absorber.x1);
+    EXPECT_EQ(c.absorber.Kp, p.absorber.Kp);
+    EXPECT_EQ(c.absorber.Cf, p.absorber.Cf);
+    EXPECT_EQ(c.absorber.profile, p.absorber.profile);
+    EXPECT_EQ(c.inlet.phase, p.inlet.phase);
+    EXPECT_EQ(c.inlet.x_center, p.inlet.x_center);
+    EXPECT_EQ(c.inlet.width, p.inlet.width);
+    EXPECT_EQ(c.inlet.speed, p.inlet.speed);
+    EXPECT_EQ(c.inlet.duration, p.inlet.duration);
+    EXPECT_EQ(c.boom.x0, p.boom.x0);
+    EXPECT_EQ(c.boom.speed, p.boom.speed);
+    EXPECT_EQ(c.boom.ramp, p.boom.ramp);
+    EXPECT_EQ(c.boom.skirt_angle_deg, p.boom.skirt_angle_deg);
+    EXPECT_EQ(c.boom.x_end, p.boom.x_end);
+    EXPECT_EQ(c.failure.threshold, p.failure.threshold);
+  }
+}
 }  // namespace
