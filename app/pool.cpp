@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "io/exit_status.hpp"
+#include "io/files.hpp"
 #include "io/json_file.hpp"
 #include "io/output.hpp"
 #include "post/process.hpp"
@@ -39,9 +40,13 @@ bool read_json(const std::string& path, json& j) {
   return true;
 }
 
+// The same overrides of the same case file: run.json's overrides, and the copy of the case the run
+// keeps (case.toml) as the job's case file is now (another case set, or an edited case, runs afresh).
 bool same_settings(const PoolJob& job) {
   json j;
-  return read_json(job.dir + "/run.json", j) && j.value("overrides", std::vector<std::string>{}) == job.sets;
+  if (!read_json(job.dir + "/run.json", j) || j.value("overrides", std::vector<std::string>{}) != job.sets) return false;
+  const std::string kept = read_file_or_empty(job.dir + "/case.toml");
+  return !kept.empty() && kept == read_file_or_empty(job.case_path);
 }
 
 std::atomic<int> g_stop{0};

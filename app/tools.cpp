@@ -32,10 +32,17 @@ namespace boomsph {
 
 namespace {
 
-int cmd_paper(const std::string& out, const std::string& cases_dir, const std::vector<std::string>& sets, int jobs,
-              const std::vector<std::string>& only, bool force, int threads_opt) {
+// The two case sets (docs/model.md §6): the paper's literal model and the consistent one.
+std::string model_words(const std::string& model) {
+  return model == "consistent" ? "the consistent model (docs/model.md §6.2)" : "the paper's literal model (docs/model.md §6.1)";
+}
+
+int cmd_paper(const std::string& out, const std::string& model, std::string cases_dir, const std::vector<std::string>& sets,
+              int jobs, const std::vector<std::string>& only, bool force, int threads_opt) {
+  if (cases_dir.empty()) cases_dir = std::string(BOOMSPH_SOURCE_DIR) + "/cases/" + model;
   if (!fs::exists(cases_dir)) {
-    fmt::print(stderr, "boomsph: error: {}: the paper's case folder is missing (use --cases DIR)\n", cases_dir);
+    fmt::print(stderr, "boomsph: error: {}: the case folder of {} is missing (use --cases DIR)\n", cases_dir,
+               model_words(model));
     return 2;
   }
   if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -68,7 +75,8 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   }
   fs::create_directories(out);  // only once every case loads: bad input leaves nothing behind
   const int threads = threads_opt > 0 ? threads_opt : threads_per_job(jobs);
-  fmt::print("boomsph paper: {} runs, {} at a time, {} thread(s) each, into {}\n", todo.size(), jobs, threads, out);
+  fmt::print("boomsph paper: {} runs of {}, {} at a time, {} thread(s) each, into {}\n", todo.size(), model_words(model),
+             jobs, threads, out);
   std::vector<PoolJob> pool;
   for (const auto* r : todo)
     pool.push_back({r->name, cases_dir + "/" + r->name + ".toml", sets, out + "/" + r->name, out + "/" + r->name + ".log"});
@@ -77,7 +85,14 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   for (std::size_t i = 0; i < todo.size(); ++i) status[todo[i]->name] = rcs[i];
   // the tables
   json pj = json::array();
-  std::string md = "# The paper's eight runs: Yang & Liu (2013) beside boomsph\n\n" + paper_table_header();
+  // the folder as the user knows it: cases/paper or cases/consistent in the source tree, else the path given
+  const std::string folder = fs::path(cases_dir).lexically_normal() ==
+                                     fs::path(std::string(BOOMSPH_SOURCE_DIR) + "/cases/" + model).lexically_normal()
+                                 ? "cases/" + model
+                                 : cases_dir;
+  std::string md = "# The paper's eight runs: Yang & Liu (2013) beside boomsph\n\n";
+  md += fmt::format("Model: {}, the case files of {}.\n\n", model_words(model), folder);
+  md += paper_table_header();
   std::vector<PaperRunInfo> infos;
   for (const auto* r : requested) {
     // the same reading of a run folder as sweep and critical: a run stopped by a signal (its summary
@@ -92,16 +107,16 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
     infos.push_back(row.info);
   }
   md += "\nSettings: ";
-  md += sets.empty() ? std::string("the paper's (cases/paper)") : fmt::format("cases/paper with --set {}", fmt::join(sets, " --set "));
+  md += sets.empty() ? fmt::format("those of {}", folder) : fmt::format("{} with --set {}", folder, fmt::join(sets, " --set "));
   md += ". A run fails when more than failure.threshold (5%) of the released oil escapes after the initial transient,\n"
         "which starts when an oil particle first comes within failure.contact_distance (0.5 m) of the boom's face\n"
         "or, at the latest, when the face has passed where the oil was put; a run in which neither happens has no\n"
         "verdict (the oil never reached the boom).\n";
   md += "Where boomsph differs from the paper, docs/paper.md discusses why.\n";
   write_file_atomic(out + "/paper.md", md);
-  write_file_atomic(out + "/paper.json", json{{"runs", pj}, {"overrides", sets}}.dump(2) + "\n");
+  write_file_atomic(out + "/paper.json", json{{"model", model}, {"cases", folder}, {"runs", pj}, {"overrides", sets}}.dump(2) + "\n");
   try {
-    write_paper_index(out, infos);
+    write_paper_index(out, infos, model_words(model));
   } catch (const std::exception& e) {
     fmt::print(stderr, "boomsph: warning: index.html not written: {}\n", e.what());
   }
@@ -177,7 +192,7 @@ int cmd_bench(const std::string& case_path, const std::vector<std::string>& sets
 }
 
 struct Opts {
-  std::string paper_out, paper_cases = std::string(BOOMSPH_SOURCE_DIR) + "/cases/paper";
+  std::string paper_out, paper_model = "paper", paper_cases;  // paper_cases empty: cases/<paper_model>
   std::vector<std::string> paper_sets, paper_only;
   int paper_jobs = 0;
   bool paper_force = false;
@@ -198,7 +213,11 @@ void add_tool_subcommands(CLI::App& app, int& threads) {
   g_paper->add_option("--set", o.paper_sets, "Override a value in every case: section.key=value");
   g_paper->add_option("--jobs", o.paper_jobs, "Runs at once (default: one per core)");
   g_paper->add_option("--only", o.paper_only, "Run only these (e.g. fig5-u07)");
-  g_paper->add_option("--cases", o.paper_cases, "Folder holding the paper's case files");
+  g_paper->add_option("--model", o.paper_model,
+                      "paper: the paper's literal model (cases/paper); consistent: the interface terms that pass the "
+                      "oil-drift and two-layer tests (cases/consistent); docs/model.md §6")
+      ->check(CLI::IsMember({"paper", "consistent"}));
+  g_paper->add_option("--cases", o.paper_cases, "Folder holding the eight case files (default: the --model's folder)");
   g_paper->add_option("--threads", threads, "OpenMP threads per run (default: the cores shared among the runs)")
       ->check(CLI::Range(1, 1024));
   g_paper->add_flag("--force", o.paper_force,
@@ -215,7 +234,7 @@ void add_tool_subcommands(CLI::App& app, int& threads) {
 
 int run_tool_subcommands(CLI::App&, int threads) {
   auto& o = g_opts;
-  if (g_paper && *g_paper) return cmd_paper(o.paper_out, o.paper_cases, o.paper_sets, o.paper_jobs, o.paper_only, o.paper_force, threads);
+  if (g_paper && *g_paper) return cmd_paper(o.paper_out, o.paper_model, o.paper_cases, o.paper_sets, o.paper_jobs, o.paper_only, o.paper_force, threads);
   if (g_bench && *g_bench) return cmd_bench(o.bench_case, o.bench_sets, o.bench_steps, o.bench_warmup, threads, o.bench_out);
   const int rc = run_sweep_subcommands(threads);
   return rc >= 0 ? rc : 2;

@@ -284,6 +284,37 @@ TEST(Run, PaperCommandWritesItsTables) {
   fs::remove_all(d);
 }
 
+// `boomsph paper --model consistent` runs cases/consistent/ (docs/model.md §6.2) and its tables say
+// so. Run again into the same folder with the paper's model, the consistent run is not taken for
+// the paper's (its case file differs): as for other settings, the folder is not overwritten
+// without --force, and with it the paper's case runs.
+TEST(Run, PaperCommandRunsTheConsistentModel) {
+  const std::string d = tmp("paper-consistent");
+  const std::string sets = " --only fig5-u03 --jobs 1 --threads 2 --set resolution.dx=0.25 --set time.end=0.2 --set output.pictures=[]";
+  ASSERT_EQ(sh("paper --out " + d + " --model consistent" + sets), 0);
+  EXPECT_EQ(slurp(d + "/fig5-u03/case.toml"), slurp(src("cases/consistent/fig5-u03.toml")));
+  EXPECT_NE(slurp(d + "/paper.md").find("Model: the consistent model (docs/model.md §6.2), the case files of cases/consistent."),
+            std::string::npos)
+      << slurp(d + "/paper.md");
+  EXPECT_NE(slurp(d + "/paper.md").find("Settings: cases/consistent with --set resolution.dx=0.25"), std::string::npos);
+  auto pj = nlohmann::json::parse(slurp(d + "/paper.json"));
+  EXPECT_EQ(pj.value("model", ""), "consistent");
+  EXPECT_EQ(pj.value("cases", ""), "cases/consistent");
+  EXPECT_NE(slurp(d + "/index.html").find("with the consistent model"), std::string::npos);
+  EXPECT_EQ(sh("paper --out " + d + sets), 1);  // --model paper is the default
+  EXPECT_EQ(slurp(d + "/fig5-u03/case.toml"), slurp(src("cases/consistent/fig5-u03.toml")));
+  ASSERT_EQ(sh("paper --out " + d + sets + " --force"), 0);
+  EXPECT_EQ(slurp(d + "/fig5-u03/case.toml"), slurp(src("cases/paper/fig5-u03.toml")));
+  EXPECT_NE(slurp(d + "/paper.md").find("Model: the paper's literal model (docs/model.md §6.1), the case files of cases/paper."),
+            std::string::npos);
+  pj = nlohmann::json::parse(slurp(d + "/paper.json"));
+  EXPECT_EQ(pj.value("model", ""), "paper");
+  // a model that is not one of the two is refused before anything runs
+  EXPECT_EQ(sh("paper --out " + d + "-bad --model literal"), 2);
+  EXPECT_FALSE(fs::exists(d + "-bad"));
+  fs::remove_all(d);
+}
+
 TEST(Run, UnstableRunStopsWithExit3AndNamesTheParticle) {
   const std::string d = tmp("unstable");
   // a sound speed far too low for the dam break: the density leaves its band within a few steps

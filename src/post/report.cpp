@@ -598,12 +598,13 @@ std::string panel_html(const std::string& dir, const PaperRunInfo& r) {
 
 }  // namespace
 
-void write_paper_index(const std::string& dir, const std::vector<PaperRunInfo>& runs) {
+void write_paper_index(const std::string& dir, const std::vector<PaperRunInfo>& runs, const std::string& model) {
   std::string h = page_head("boomsph: the paper's eight runs");
   h += "<header><h1>The paper's eight runs</h1>\n"
        "<p class=\"desc\">Yang &amp; Liu, “Numerical modeling of oil spill containment by boom using SPH”, "
-       "Sci China Phys Mech Astron 56:315 (2013), Figures 4–7, run again by boomsph. "
-       "Each figure has the paper's caption; each run the paper's outcome beside ours.</p></header>\n";
+       "Sci China Phys Mech Astron 56:315 (2013), Figures 4–7, run again by boomsph";
+  if (!model.empty()) h += " with " + html_escape(model);
+  h += ". Each figure has the paper's caption; each run the paper's outcome beside ours.</p></header>\n";
 
   // the overview table
   h += "<h2>Outcomes</h2>\n<table>\n<tr><th>Figure</th><th>Run</th><th>Paper</th><th>Ours</th><th>Escaped</th>"

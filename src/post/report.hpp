@@ -49,9 +49,10 @@ std::string run_verdict(const std::string& dir);
 
 /// Write DIR/index.html: the runs arranged as in the paper's Figures 4-7 (left and right),
 /// each with the paper's caption and outcome beside ours, one picture of the run and a link
-/// to its report.html. Runs whose figure is not 4-7 are listed after them.
+/// to its report.html. Runs whose figure is not 4-7 are listed after them. `model`, when not
+/// empty, names the model the runs used (e.g. "the consistent model (docs/model.md §6.2)").
 /// Throws IoError if the page cannot be written.
-void write_paper_index(const std::string& dir, const std::vector<PaperRunInfo>& runs);
+void write_paper_index(const std::string& dir, const std::vector<PaperRunInfo>& runs, const std::string& model = "");
 
 /// Escape &, <, >, " and ' for HTML text and attribute values.
 std::string html_escape(const std::string& s);
