@@ -31,6 +31,8 @@ const std::map<std::string, std::string> kExpected = {
     {"absorber_x1_below_x0", "absorber.x1"},
     {"array_where_table", "'physics'"},
     {"bad_kernel_name", "kernel.type"},
+    {"bad_interface_term", "physics.interface_term"},
+    {"bad_interface_viscosity", "physics.interface_viscosity"},
     {"boom_outside_flume", "boom.x0"},
     {"boom_shape_two_points", "boom.shape[0].polygon"},
     {"boom_skirt_below_floor", "boom.skirt_length"},
