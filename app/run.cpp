@@ -49,13 +49,14 @@ std::string csv_header(const Case& c, bool flume) {
   h += ",step,dt,kinetic_energy,fluid_particles";
   if (flume)
     h += ",oil_released,oil_not_released,oil_contained,oil_escaped,oil_escaped_fraction,oil_mass_error,boom_x,boom_y,"
-         "boom_vy,boom_fx,boom_fy";
+         "boom_vy,boom_fx,boom_fy,boom_fx_mean,boom_fy_mean";
   return h;
 }
 
 std::string fmtnum(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("nan"); }
 
-std::string csv_row(const Simulation& sim, const OilTracker& oil) {
+// mean_force: the boom's force averaged since the previous row (Boom::take_mean_force)
+std::string csv_row(const Simulation& sim, const OilTracker& oil, Vec2 mean_force) {
   const Case& c = sim.config();
   const Particles& P = sim.particles();
   std::string row = fmtnum(sim.time());
@@ -97,7 +98,8 @@ std::string csv_row(const Simulation& sim, const OilTracker& oil) {
     const Boom* b = sim.boom();
     row += fmt::format(",{},{},{},{},{},{}", fmtnum(a.released), fmtnum(a.not_released), fmtnum(a.contained),
                        fmtnum(a.escaped), fmtnum(a.escaped_fraction), fmtnum(a.mass_error));
-    row += fmt::format(",{},{},{},{},{}", fmtnum(b->xc), fmtnum(b->yc), fmtnum(b->vy), fmtnum(b->fx), fmtnum(b->fluid_fy()));
+    row += fmt::format(",{},{},{},{},{},{},{}", fmtnum(b->xc), fmtnum(b->yc), fmtnum(b->vy), fmtnum(b->fx),
+                       fmtnum(b->fluid_fy()), fmtnum(mean_force[0]), fmtnum(mean_force[1]));
   }
   return row;
 }
@@ -205,7 +207,8 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
       st.pvd.emplace_back(sim.time(), name);
       write_pvd(dir + "/snapshots.pvd", st.pvd);
     }
-    st.csv_rows.push_back(csv_row(sim, oil));
+    const Vec2 mean_force = sim.boom() ? sim.boom()->take_mean_force() : Vec2{0.0, 0.0};
+    st.csv_rows.push_back(csv_row(sim, oil, mean_force));
     write_csv(dir, c, flume, st.csv_rows);
     render_run_pictures(dir, sim, st.output_index, st.pictures_done);
     ++st.output_index;

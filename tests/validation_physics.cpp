@@ -213,8 +213,9 @@ namespace {
 // "Boom at rest"): float 0.30 m x 0.40 m, skirt 0.75 m x 0.02 m, B/W = 4, so M = 1000 (0.12 / 4 +
 // 0.015) = 45 kg/m. By Archimedes the float carries M less the neutrally buoyant skirt's 15 kg/m:
 // it draws 30 / (1000 x 0.30) = 0.10 m, and its centre rests at 1.5 + 0.20 - 0.10 = 1.60 m.
-// At two resolutions the time-averaged centre after the first second must lie within dx/4 of
-// it, and the vertical force (the fluid's on the boom as designed) must balance the weight
+// At two resolutions, after a first second of settling (the start-up transient lifts it by up to
+// 1.6 dx at dx = 0.035), the centre must stay within dx of it, its time average within dx/4,
+// and the vertical force (the fluid's on the boom as designed) must balance the weight
 // within 2%.
 void check_boom_at_rest(double dx) {
   const std::string out = vt::temp_dir("boomrest");
@@ -235,8 +236,8 @@ void check_boom_at_rest(double dx) {
   double fsum = 0, ysum = 0;
   int n = 0;
   for (const auto& r : csv.rows) {
-    EXPECT_NEAR(r[static_cast<std::size_t>(cy)], y_rest, dx) << "t = " << r[static_cast<std::size_t>(ct)];
     if (r[static_cast<std::size_t>(ct)] >= 1.0) {
+      EXPECT_NEAR(r[static_cast<std::size_t>(cy)], y_rest, dx) << "t = " << r[static_cast<std::size_t>(ct)];
       fsum += r[static_cast<std::size_t>(cf)];
       ysum += r[static_cast<std::size_t>(cy)];
       ++n;

@@ -210,8 +210,9 @@ TEST(Sweep, CriticalSpeedByBisection) {
   EXPECT_LT(crit, hi);
   EXPECT_TRUE(fs::exists(d + "/" + b[0]["run"].get<std::string>() + "/summary.json"));
   EXPECT_TRUE(fs::exists(d + "/" + b[1]["run"].get<std::string>() + "/summary.json"));
-  // U / sqrt(g D (1 - rho_oil / rho_water)), D the skirt tip's depth: 0.2 + 0.2 cos 10°
-  const double D = 0.2 + 0.2 * std::cos(10.0 * M_PI / 180.0);
+  // U / sqrt(g D (1 - rho_oil / rho_water)), D the skirt tip's depth at rest: the physical boom
+  // (B/W = 4) floats its 0.4 m float 0.4 / 4 deep, and the 0.2 m skirt hangs at 10°
+  const double D = 0.4 / 4 + 0.2 * std::cos(10.0 * M_PI / 180.0);
   EXPECT_NEAR(j["froude"].get<double>(), crit / std::sqrt(9.81 * D * (1 - 850.0 / 1000.0)), 1e-9);
   // again: every finished run is reused, nothing runs, the same answer
   ASSERT_EQ(sh(cmd, log), 0) << slurp(log);

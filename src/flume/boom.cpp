@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
+#include "core/archive.hpp"
 #include "core/particles.hpp"
 #include "core/system.hpp"
 #include "flume/geometry.hpp"
@@ -42,10 +44,12 @@ BoomDesign boom_design(const Case& c) {
   } else {
     // the mass floats the float at the draft its part of the weight asks (the skirt neutrally buoyant)
     d.mass = b.mass > 0 ? b.mass : rho * (W * H / b.buoyancy_ratio + d.skirt_volume);
-    d.float_draft = (d.mass - rho * d.skirt_volume) / (rho * W);
+    // a boom heavier than its float fully submerged cannot float: it starts with its top at the
+    // waterline (and sinks); its reserve buoyancy is then negative
+    d.float_draft = std::min(H, (d.mass - rho * d.skirt_volume) / (rho * W));
     d.y_centre = b.waterline + 0.5 * H - d.float_draft;
     d.buoyancy_ratio = rho * W * H / (d.mass - rho * d.skirt_volume);
-    d.reserve_buoyancy = rho * g * W * (H - d.float_draft);
+    d.reserve_buoyancy = g * (rho * W * H - (d.mass - rho * d.skirt_volume));
     if (b.skirt_length > 0) d.buoyancy_correction = rho * g * (d.skirt_particle_volume - d.skirt_volume);
   }
   d.draft = lowest - (d.y_centre - b.waterline);
@@ -148,6 +152,10 @@ double Boom::tow_speed(double U, double ramp, double t) {
 }
 
 void Boom::kick(System& S, double dt) {
+  // each kick applies the force of its instant over dt: the same weights give the mean force
+  impulse_x_ += fx * dt;
+  impulse_y_ += fluid_fy() * dt;
+  impulse_t_ += dt;
   if (def_.free_heave) {
     acc_y = fluid_fy() / mass + g_;
     vy += dt * acc_y;
@@ -167,6 +175,23 @@ void Boom::drift(System& S, double dt) {
   if (def_.free_heave) yc += dt * vy;
   if (def_.free_rotation) theta += dt * omega;
   place_particles(S);
+}
+
+Vec2 Boom::take_mean_force() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Vec2 f = impulse_t_ > 0 ? Vec2{impulse_x_ / impulse_t_, impulse_y_ / impulse_t_} : Vec2{nan, nan};
+  impulse_x_ = impulse_y_ = impulse_t_ = 0;
+  return f;
+}
+
+void Boom::save(ArchiveWriter& w) const {
+  RigidBody::save(w);
+  for (double v : {impulse_x_, impulse_y_, impulse_t_}) w.pod(v);
+}
+
+void Boom::load(ArchiveReader& r) {
+  RigidBody::load(r);
+  for (double* v : {&impulse_x_, &impulse_y_, &impulse_t_}) *v = r.pod<double>();
 }
 
 }  // namespace boomsph

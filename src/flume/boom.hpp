@@ -56,6 +56,12 @@ public:
 
   void kick(System& S, double dt) override;
   void drift(System& S, double dt) override;
+  void save(ArchiveWriter& w) const override;
+  void load(ArchiveReader& r) override;
+
+  /// The fluid's force on the boom as designed (fx, fluid_fy()), averaged over time since the
+  /// last call (over every half step, not sampled at one); NaN when no time has passed. Resets.
+  Vec2 take_mean_force();
 
   /// The tow: position and speed of the centre along x at time t.
   static double tow_position(double x0, double U, double ramp, double t);
@@ -72,6 +78,7 @@ public:
 private:
   BoomDef def_;
   BoomDesign design_;
+  double impulse_x_ = 0, impulse_y_ = 0, impulse_t_ = 0;  // since take_mean_force
   double g_;  // vertical gravity (m/s^2, negative down)
 };
 

@@ -19,7 +19,11 @@ void fill_region(const FluidRegion& r, double dx, std::vector<Vec2>& out) {
       hi = {std::max(hi[0], q[0]), std::max(hi[1], q[1])};
     }
   }
-  const double nxd = std::floor((hi[0] - lo[0]) / dx + 1e-9), nyd = std::floor((hi[1] - lo[1]) / dx + 1e-9);
+  // as many rows and columns as the extent holds to the nearest whole cell: the filled region
+  // then ends within dx/2 of its side, a flume's water within dx/2 of flume.depth (truncating
+  // instead left the water up to a whole dx shallow, and a floating boom sank by as much), and
+  // every cell centre still lies inside the extent
+  const double nxd = std::floor((hi[0] - lo[0]) / dx + 0.5), nyd = std::floor((hi[1] - lo[1]) / dx + 0.5);
   if (nxd * nyd > 2.0e8)
     throw CaseError(fmt::format("{}: the region holds {:.3g} particles at dx = {}: more than this machine can "
                                 "hold (limit 2e8); raise resolution.dx", r.where, nxd * nyd, dx));

@@ -20,7 +20,8 @@ inline bool point_in_polygon(const Polygon& poly, const Vec2& q) {
   return in;
 }
 
-/// The centres of the dx x dx lattice cells inside a region (box or polygon), appended to out.
+/// The centres of the dx x dx lattice cells inside a region (box or polygon), appended to out:
+/// round(extent / dx) cells along each side of its bounding box, from its lower corner.
 /// Throws CaseError (naming r.where) when the region would hold more than 2e8 particles.
 void fill_region(const FluidRegion& r, double dx, std::vector<Vec2>& out);
 

@@ -54,6 +54,7 @@ public:
   const std::vector<double>& mu() const { return sys_->mu; }
   /// The towed boom and the flap, or nullptr where the case has none.
   const Boom* boom() const { return boom_; }
+  Boom* boom() { return boom_; }
   const Flap* flap() const { return flap_; }
 
   /// The whole state, components included, for a checkpoint; load continues bit for bit.

@@ -15,7 +15,7 @@ namespace boomsph {
 
 namespace {
 // version 05: the components write their own state (version 04 and earlier cannot be resumed)
-constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '5'};
+constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '6'};
 }  // namespace
 
 void write_checkpoint(const std::string& dir, const Simulation& sim, const OilTracker& oil, const RunState& st,
