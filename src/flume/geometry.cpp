@@ -9,6 +9,8 @@
 
 namespace boomsph {
 
+double cells_along(double extent, double dx) { return std::floor(extent / dx + 0.5); }
+
 void fill_region(const FluidRegion& r, double dx, std::vector<Vec2>& out) {
   Vec2 lo = r.min, hi = r.max;
   if (!r.is_box) {
@@ -23,7 +25,7 @@ void fill_region(const FluidRegion& r, double dx, std::vector<Vec2>& out) {
   // then ends within dx/2 of its side, a flume's water within dx/2 of flume.depth (truncating
   // instead left the water up to a whole dx shallow, and a floating boom sank by as much), and
   // every cell centre still lies inside the extent
-  const double nxd = std::floor((hi[0] - lo[0]) / dx + 0.5), nyd = std::floor((hi[1] - lo[1]) / dx + 0.5);
+  const double nxd = cells_along(hi[0] - lo[0], dx), nyd = cells_along(hi[1] - lo[1], dx);
   if (nxd * nyd > 2.0e8)
     throw CaseError(fmt::format("{}: the region holds {:.3g} particles at dx = {}: more than this machine can "
                                 "hold (limit 2e8); raise resolution.dx", r.where, nxd * nyd, dx));

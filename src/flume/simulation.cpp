@@ -401,7 +401,8 @@ Simulation::Simulation(const Case& c) : case_(c) {
 
   const double c0 = choose_sound_speed(case_, P);
   still_level_ = [&] {
-    if (case_.flume.enabled) return case_.flume.depth;
+    // the water's surface as filled: within dx/2 of flume.depth (docs/model.md §3.1)
+    if (case_.flume.enabled) return cells_along(case_.flume.depth, dx) * dx;
     double ymax = -1e300;
     for (std::size_t i = 0; i < P.size(); ++i)
       if (P.is_fluid(i)) ymax = std::max(ymax, P.y[i]);
