@@ -171,6 +171,7 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
       j["boom_buoyancy_ratio"] = d.legacy ? json(nullptr) : json(d.buoyancy_ratio);
       j["boom_reserve_buoyancy"] = d.legacy ? json(nullptr) : json(d.reserve_buoyancy);
       j["boom_design_waterline"] = d.float_draft;  // the still waterline's height above the float's bottom, at rest
+      j["boom_x0"] = d.x0;  // where the tow started (boom.x0 on the fluid's lattice, docs/model.md §3.6)
       j["boom_x"] = b->xc;
       j["boom_y"] = b->yc;
       // the boom reached boom.x_end (false: time.end, a stop or a sinking boom ended the run

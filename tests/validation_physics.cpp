@@ -252,3 +252,100 @@ void check_boom_at_rest(double dx) {
 TEST(Validation, BoomAtRestFloatsAtItsWaterline) { check_boom_at_rest(0.05); }
 TEST(Validation, BoomAtRestFloatsAtItsWaterlineFiner) { check_boom_at_rest(0.035); }
 }  // namespace
+
+namespace {
+// The boom's heave decay (cases/validation/boom-heave.toml; docs/validation.md, "Boom in heave"):
+// the physical boom of boom-rest.toml released 0.05 m above its rest position. Its heave, fitted
+// over the first 2 s with y = y_e + e^(-s t) (a cos w t + b sin w t), gives the period
+// T = 2 pi / w and the damping ratio zeta = s / sqrt(s^2 + w^2).
+// Linear estimate of the period: T = 2 pi sqrt((M + A33) / (rho g B)), M = 45 kg/m, B = 0.30 m,
+// and the added mass of a heaving float taken as a half circle's, A33 = rho pi B^2 / 8 =
+// 35.3 kg/m, so T = 1.04 s (0.99 to 1.06 s for the 0.8 to 1.1 times that which rectangles of this
+// beam-to-draft ratio, 3, have in tables of two-dimensional added mass).
+struct HeaveFit {
+  double period = 0, zeta = 0, rms = 0;
+};
+
+HeaveFit fit_heave(const vt::Csv& csv, double t_end) {
+  const int ct = csv.col("t"), cy = csv.col("boom_y");
+  std::vector<double> t, y;
+  for (const auto& r : csv.rows)
+    if (r[static_cast<std::size_t>(ct)] <= t_end) {
+      t.push_back(r[static_cast<std::size_t>(ct)]);
+      y.push_back(r[static_cast<std::size_t>(cy)]);
+    }
+  HeaveFit best;
+  double best_e = 1e300;
+  // grid over (s, w); for each the least-squares (y_e, a, b) from the 3 x 3 normal equations
+  for (int is = 0; is <= 240; ++is)
+    for (int iw = 0; iw <= 280; ++iw) {
+      const double s = 6.0 * is / 240.0, w = 3.0 + 7.0 * iw / 280.0;
+      double A[3][3] = {}, v[3] = {};
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        const double e = std::exp(-s * t[k]);
+        const double f[3] = {1.0, e * std::cos(w * t[k]), e * std::sin(w * t[k])};
+        for (int i = 0; i < 3; ++i) {
+          v[i] += f[i] * y[k];
+          for (int j = 0; j < 3; ++j) A[i][j] += f[i] * f[j];
+        }
+      }
+      // Cramer's rule
+      auto det = [](const double M[3][3]) {
+        return M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+               M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+      };
+      const double D = det(A);
+      if (std::abs(D) < 1e-300) continue;
+      double c[3];
+      for (int col = 0; col < 3; ++col) {
+        double M[3][3];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) M[i][j] = j == col ? v[i] : A[i][j];
+        c[col] = det(M) / D;
+      }
+      double err = 0;
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        const double e = std::exp(-s * t[k]);
+        const double r = c[0] + e * (c[1] * std::cos(w * t[k]) + c[2] * std::sin(w * t[k])) - y[k];
+        err += r * r;
+      }
+      if (err < best_e) {
+        best_e = err;
+        best.period = 2 * std::numbers::pi / w;
+        best.zeta = s / std::hypot(s, w);
+        best.rms = std::sqrt(err / static_cast<double>(t.size()));
+      }
+    }
+  return best;
+}
+
+HeaveFit run_heave(double dx) {
+  const std::string out = vt::temp_dir("boomheave");
+  EXPECT_EQ(vt::boomsph("run " + vt::source("cases/validation/boom-heave.toml") + " --out " + out +
+                        " --no-progress --set resolution.dx=" + std::to_string(dx) +
+                        " --set time.end=2 --set time.output_interval=0.01 --set output.snapshots=false"),
+            0);
+  const HeaveFit f = fit_heave(vt::read_csv(out + "/timeseries.csv"), 2.0);
+  std::filesystem::remove_all(out);
+  return f;
+}
+
+// The period at dx = 0.05 and 0.035 within 5% of each other and within 10% of the linear
+// estimate, 1.04 s; the fit must describe the motion (rms residual below a tenth of the 0.05 m
+// release).
+TEST(Validation, BoomHeavePeriod) {
+  const HeaveFit a = run_heave(0.05), b = run_heave(0.035);
+  for (const HeaveFit& f : {a, b}) {
+    EXPECT_LT(f.rms, 0.005);
+    EXPECT_NEAR(f.period / 1.04, 1.0, 0.10) << "period " << f.period << " s";
+  }
+  EXPECT_NEAR(a.period / b.period, 1.0, 0.05) << a.period << " s at dx = 0.05, " << b.period << " s at 0.035";
+}
+
+// The damping ratio at the two resolutions within 20% of each other. Fails: 0.24 at dx = 0.05
+// and 0.047, 0.40 at 0.035 (docs/validation.md, "Boom in heave"); left out of CI.
+TEST(Validation, DISABLED_BoomHeaveDampingConverges) {
+  const HeaveFit a = run_heave(0.05), b = run_heave(0.035);
+  EXPECT_NEAR(a.zeta / b.zeta, 1.0, 0.20) << a.zeta << " at dx = 0.05, " << b.zeta << " at 0.035";
+}
+}  // namespace

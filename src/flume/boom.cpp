@@ -52,6 +52,15 @@ BoomDesign boom_design(const Case& c) {
     d.reserve_buoyancy = g * (rho * W * H - (d.mass - rho * d.skirt_volume));
     if (b.skirt_length > 0) d.buoyancy_correction = rho * g * (d.skirt_particle_volume - d.skirt_volume);
   }
+  // the physical boom starts on the fluid's lattice: the layers of a skirt hanging from x0 then
+  // stand on the lattice's columns (x = (i + 1/2) dx), and the water beside the skirt is filled
+  // to dx/2 of its particles' faces on both sides. Off the lattice the fill leaves a gap of up
+  // to dx beside the skirt, whose extra buoyancy held the boom up (docs/validation.md)
+  d.x0 = b.x0;
+  if (!d.legacy && c.dx > 0) {
+    const double shift = d.skirt_layers % 2 == 0 ? 0.0 : 0.5;
+    d.x0 = (std::round(b.x0 / c.dx - shift) + shift) * c.dx;
+  }
   d.draft = lowest - (d.y_centre - b.waterline);
   d.freeboard = (d.y_centre + 0.5 * H) - b.waterline;
   return d;
@@ -59,7 +68,8 @@ BoomDesign boom_design(const Case& c) {
 
 Boom::Boom(int index, const BoomDef& def, const BoomDesign& design, Vec2 gravity)
     : RigidBody(index, "boom"), def_(def), design_(design), g_(gravity[1]) {
-  xc = def.x0;
+  def_.x0 = design.x0;
+  xc = def_.x0;
   yc = design.y_centre + def.heave_offset;
   y_design = design.y_centre;
   freeboard = design.freeboard;

@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "core/errors.hpp"
+#include "flume/geometry.hpp"
 #include "io/files.hpp"
 
 namespace boomsph {
@@ -603,7 +604,8 @@ Case build(const toml::table& root, const std::string& file) {
       if (s.has("mass") && !(b.mass > 0)) s.fail("mass", "must be > 0 (kg per metre)");
       if (s.has("mass") && s.has("buoyancy_ratio"))
         s.fail("mass", "give boom.mass or boom.buoyancy_ratio, not both");
-      b.waterline = s.coord("waterline", c.flume.depth);
+      // the still water's surface as the flume is filled (within dx/2 of flume.depth)
+      b.waterline = s.coord("waterline", c.flume.enabled ? cells_along(c.flume.depth, c.dx) * c.dx : c.flume.depth);
       b.x_end = s.coord("x_end", 3.0);
       b.free_heave = s.boolean("free_heave", true);
       b.free_rotation = s.boolean("free_rotation", false);
