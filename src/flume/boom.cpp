@@ -57,9 +57,16 @@ BoomDesign boom_design(const Case& c) {
   // to dx/2 of its particles' faces on both sides. Off the lattice the fill leaves a gap of up
   // to dx beside the skirt, whose extra buoyancy held the boom up (docs/validation.md)
   d.x0 = b.x0;
+  d.y_start = d.y_centre + b.heave_offset;
   if (!d.legacy && c.dx > 0) {
     const double shift = d.skirt_layers % 2 == 0 ? 0.0 : 0.5;
     d.x0 = (std::round(b.x0 / c.dx - shift) + shift) * c.dx;
+    // likewise the float's bottom, for a boom free to heave, which then settles where its
+    // buoyancy says (a held boom stays where it is designed to be)
+    if (b.free_heave) {
+      const double bottom = d.y_start - 0.5 * H;
+      d.y_start += std::round(bottom / c.dx) * c.dx - bottom;
+    }
   }
   d.draft = lowest - (d.y_centre - b.waterline);
   d.freeboard = (d.y_centre + 0.5 * H) - b.waterline;
@@ -70,7 +77,7 @@ Boom::Boom(int index, const BoomDef& def, const BoomDesign& design, Vec2 gravity
     : RigidBody(index, "boom"), def_(def), design_(design), g_(gravity[1]) {
   def_.x0 = design.x0;
   xc = def_.x0;
-  yc = design.y_centre + def.heave_offset;
+  yc = design.y_start;
   y_design = design.y_centre;
   freeboard = design.freeboard;
 }

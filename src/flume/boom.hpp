@@ -30,6 +30,9 @@ struct BoomDesign {
   int skirt_layers = 2;         // the skirt's particle layers at this dx (at least two)
   double skirt_particle_volume = 0;  // m^2 per metre the skirt's particles displace
   double buoyancy_correction = 0;    // N per metre, down: the water the particles displace beyond the skirt
+  double y_start = 0;           // the float centre's height at the start: y_centre + boom.heave_offset, for a
+                                // free physical boom moved (by under dx/2) to put the float's bottom on a
+                                // lattice line of the fluid
   double x0 = 0;                // where the tow starts: boom.x0, for the physical boom moved to the fluid's
                                 // lattice (by under dx/2) so that a vertical skirt's layers stand on its columns
   bool legacy = false;          // the earlier rule: the float's centre at the waterline
