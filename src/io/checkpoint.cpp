@@ -14,7 +14,7 @@
 namespace boomsph {
 
 namespace {
-// version 05: the components write their own state (version 04 and earlier cannot be resumed)
+// version 06: the boom keeps the impulse of its interval mean force (version 05 and earlier cannot be resumed)
 constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '6'};
 }  // namespace
 
