@@ -11,6 +11,10 @@
 namespace boomsph {
 
 Boom::Boom(int index, const BoomDef& def, Vec2 gravity) : RigidBody(index, "boom"), def_(def), g_(gravity[1]) {
+  ramp_.base = def.speed;
+  ramp_.startup = def.ramp;
+  ramp_.rate = def.speed_ramp;
+  ramp_.max = def.speed_max;
   xc = def.x0;
   yc = def.waterline;
   y_design = def.waterline;
@@ -96,11 +100,32 @@ void Boom::kick(System& S, double dt) {
 
 void Boom::drift(System& S, double dt) {
   const double t1 = S.t + dt;
-  xc = tow_position(def_.x0, def_.speed, def_.ramp, t1);
-  vx = -tow_speed(def_.speed, def_.ramp, t1);
+  if (t_rise_ < 0) {
+    xc = tow_position(def_.x0, def_.speed, def_.ramp, t1);
+    vx = -tow_speed(def_.speed, def_.ramp, t1);
+  } else {
+    // a speed that rises: the position is the exact integral of the speed since t = 0
+    xc = def_.x0 - ramp_.distance(t1, t_rise_);
+    vx = -ramp_.speed(t1, t_rise_);
+  }
   if (def_.free_heave) yc += dt * vy;
   if (def_.free_rotation) theta += dt * omega;
   place_particles(S);
+}
+
+void Boom::begin_speed_rise(double t) {
+  if (def_.speed_ramp > 0 && t_rise_ < 0) t_rise_ = t;
+}
+
+void Boom::save(ArchiveWriter& w) const {
+  RigidBody::save(w);
+  // only a boom whose speed rises has this state: other cases keep their checkpoint layout
+  if (def_.speed_ramp > 0) w.pod(t_rise_);
+}
+
+void Boom::load(ArchiveReader& r) {
+  RigidBody::load(r);
+  if (def_.speed_ramp > 0) t_rise_ = r.pod<double>();
 }
 
 }  // namespace boomsph

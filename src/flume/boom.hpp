@@ -1,9 +1,11 @@
 #pragma once
 // The towed boom (paper §3.1; docs/model.md §3.5): a float with a skirt hanging from it, towed
-// toward -x at a prescribed speed (after a linear ramp) and free to heave (and, as an option, to
-// rotate) under its weight and the fluid's force (22)-(23).
+// toward -x at a prescribed speed (after a linear ramp; with boom.speed_ramp, rising further once
+// it has met the oil) and free to heave (and, as an option, to rotate) under its weight and the
+// fluid's force (22)-(23).
 #include "core/rigid_body.hpp"
 #include "flume/case.hpp"
+#include "flume/speed_ramp.hpp"
 
 namespace boomsph {
 
@@ -23,10 +25,23 @@ public:
 
   void kick(System& S, double dt) override;
   void drift(System& S, double dt) override;
+  /// With boom.speed_ramp, the rise's start (the time the boom met the oil) as well as the pose.
+  void save(ArchiveWriter& w) const override;
+  void load(ArchiveReader& r) override;
 
-  /// The tow: position and speed of the centre along x at time t.
+  /// The tow at constant speed U after a start-up ramp: position and speed of the centre along x
+  /// at time t.
   static double tow_position(double x0, double U, double ramp, double t);
   static double tow_speed(double U, double ramp, double t);
+
+  /// With boom.speed_ramp > 0: the tow speed starts to rise at time t (the first call counts).
+  void begin_speed_rise(double t);
+  /// When the rise started; negative before it has (or without boom.speed_ramp).
+  double speed_rise_start() const { return t_rise_; }
+  /// The tow speed (toward -x) at time t, with the rise as it stands.
+  double speed_at(double t) const { return ramp_.speed(t, t_rise_); }
+  /// The rise has reached boom.speed_max.
+  bool at_speed_max(double t) const { return ramp_.at_max(t, t_rise_); }
 
   const BoomDef& def() const { return def_; }
   double y_design = 0;       // the design (rest) position of the centre
@@ -38,6 +53,8 @@ public:
 private:
   BoomDef def_;
   double g_;  // vertical gravity (m/s^2, negative down)
+  SpeedRamp ramp_;
+  double t_rise_ = -1;
 };
 
 }  // namespace boomsph

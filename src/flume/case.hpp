@@ -2,7 +2,9 @@
 // A case: everything a run needs, as plain data: the model the core solves (core/model.hpp) and
 // the flume, bodies, inlet, gauges and outputs around it. io/case_file reads it from a TOML case
 // file (docs/case-format.md); nothing here reads or writes files.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -86,8 +88,10 @@ struct BoomDef {
   double x0 = 13.0;          // float centre at start
   double float_width = 0.30, float_height = 0.40, skirt_length = 0.75;
   double skirt_angle_deg = 0.0;
-  double speed = 0.7;        // towing speed toward -x
+  double speed = 0.7;        // towing speed toward -x (with speed_ramp: the speed it starts at)
   double ramp = 0.5;         // ramp-up time
+  double speed_ramp = 0;     // m/s^2: once the boom has met the oil, the speed rises at this rate
+  double speed_max = std::numeric_limits<double>::infinity();  // with speed_ramp: the run ends there
   double mass = -1;          // kg per metre; <0: waterline at float mid-height
   double waterline = -1;     // y of still water for the auto mass (default: flume depth)
   double x_end = 3.0;        // the run ends when the boom centre reaches this x
@@ -105,6 +109,21 @@ struct FailureDef {
   double submergence_time = 1.0;  // ... for this long (s): then it has failed by submergence
   double contact_distance = 0.5;  // the boom meets the oil when an oil particle is this close in
                                   // front of its face (m): the transient starts then
+  bool end_run = false;           // the run ends when the boom fails
+};
+
+/// The current flume (docs/case-format.md, [current]): a periodic flume whose water a uniform
+/// x-acceleration drives to a mean speed, set each step by a proportional-integral controller
+/// on the water's mean x-velocity; oil beyond sink_x is taken out.
+struct CurrentDef {
+  bool enabled = false;
+  double speed = 0.5;        // the target mean x-velocity of the water (m/s)
+  double ramp = 2.0;         // s: the target rises linearly from 0 to speed over it
+  double speed_ramp = 0;     // m/s^2: once the boom has met the oil, the target rises at this rate
+  double speed_max = std::numeric_limits<double>::infinity();  // with speed_ramp: the run ends there
+  double gain_p = 2.0;       // 1/s: acceleration per m/s of speed error
+  double gain_i = 1.0;       // 1/s^2: acceleration per m of integrated speed error
+  double sink_x = -1;        // oil beyond this x is removed; < 0: no sink
 };
 
 struct Case : Model {
@@ -138,6 +157,14 @@ struct Case : Model {
   std::vector<FluidRegion> slicks;
   BoomDef boom;
   FailureDef failure;
+  CurrentDef current;
+
+  /// The flume's length: flume.length, or for a current flume (periodic) the nearest whole number
+  /// of particle spacings, so that the water and the bottom repeat across the seam.
+  double flume_length() const {
+    if (!current.enabled) return flume.length;
+    return std::max(1.0, std::round(flume.length / dx)) * dx;
+  }
 };
 
 }  // namespace boomsph

@@ -131,6 +131,10 @@ OilAccount OilTracker::account(const Simulation& sim) const {
     if (P.x[i] > x_trail) a.escaped += vol;
     else a.contained += vol;
   }
+  // oil the current's sink took out had passed the boom: it is released, escaped oil
+  a.released += sim.oil_removed_volume();
+  a.escaped += sim.oil_removed_volume();
+  mass += sim.oil_removed_mass();
   if (c.inlet.enabled && sim.time() <= c.inlet.duration) {
     const double rho = sim.rho0()[static_cast<std::size_t>(c.inlet.phase)];
     a.not_released = std::max(0.0, (sim.inlet_mass_planned() - sim.inlet_mass_released()) / rho);
@@ -160,7 +164,14 @@ bool boom_reached_end(const Simulation& sim) {
   const Boom* b = c.boom.enabled ? sim.boom() : nullptr;
   if (!b) return false;
   const double s = c.boom.speed;
-  return (s > 0 && b->xc <= c.boom.x_end) || (s < 0 && b->xc >= c.boom.x_end);
+  return ((s > 0 || c.boom.speed_ramp > 0) && b->xc <= c.boom.x_end) || (s < 0 && b->xc >= c.boom.x_end);
+}
+
+bool boom_is_towed(const Case& c) { return c.boom.enabled && (c.boom.speed != 0 || c.boom.speed_ramp > 0); }
+
+bool run_is_over(const Simulation& sim, const OilTracker& oil) {
+  return boom_reached_end(sim) || oil.boom_lost() || sim.speed_max_reached() ||
+         (sim.config().failure.end_run && oil.failed());
 }
 
 Verdict OilTracker::verdict(const Simulation& sim) const {
@@ -183,7 +194,7 @@ Verdict OilTracker::verdict(const Simulation& sim) const {
   }
   if (const Boom* b = active_ ? sim.boom() : nullptr) {
     v.boom_x = b->xc;
-    if (c.boom.speed != 0) {
+    if (boom_is_towed(c)) {
       v.tow_complete = boom_reached_end(sim) ? 1 : 0;
       v.boom_x_end = c.boom.x_end;
     }

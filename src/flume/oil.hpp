@@ -20,6 +20,14 @@ const char* failure_mode_name(FailureMode m);
 /// The towed boom has reached boom.x_end (the run ends there); false for a boom that is not towed.
 bool boom_reached_end(const Simulation& sim);
 
+/// The boom moves along the flume (boom.speed not 0, or a tow speed that rises).
+bool boom_is_towed(const Case& c);
+
+class OilTracker;
+/// The run ends before time.end: the boom reached boom.x_end, it sank to the flume bottom, a
+/// rising speed reached its speed_max, or it failed with failure.end_run.
+bool run_is_over(const Simulation& sim, const OilTracker& oil);
+
 /// The boom has met the oil (the forgiven transient starts there), for an oil particle at x_oil
 /// that has not passed the boom's trailing edge: it is within contact_distance of the float's
 /// face x_face (or under the float), or the face has passed x_source_min, the left edge of every

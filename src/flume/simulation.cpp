@@ -16,6 +16,7 @@
 #include "core/passes.hpp"
 #include "flume/absorber.hpp"
 #include "flume/boom.hpp"
+#include "flume/current.hpp"
 #include "flume/flap.hpp"
 #include "flume/geometry.hpp"
 #include "flume/inlet.hpp"
@@ -153,7 +154,7 @@ void place_fluid(const Case& c, Seeder& S) {
     FluidRegion water;
     water.phase = c.carrier_phase();
     water.min = {0.0, 0.0};
-    water.max = {c.flume.length, c.flume.depth};
+    water.max = {c.flume_length(), c.flume.depth};
     water.where = c.file + " [flume]";
     add_fluid_region(water);
   }
@@ -200,7 +201,12 @@ void place_walls(const Case& c, Seeder& S) {
         }
     }
   };
-  if (c.flume.enabled) {
+  if (c.flume.enabled && c.current.enabled) {
+    // periodic: the bottom alone, one row a spacing across exactly the flume's length
+    const long nx = std::lround(c.flume_length() / dx);
+    for (int k = 0; k < c.flume.layers; ++k)
+      for (long i = 0; i < nx; ++i) S.wall((static_cast<double>(i) + 0.5) * dx, -(k + 0.5) * dx);
+  } else if (c.flume.enabled) {
     const FlumeDef& f = c.flume;
     const int L = f.layers;
     const long nx = std::lround(f.length / dx), ny = std::lround(f.wall_height / dx);
@@ -267,6 +273,12 @@ double choose_sound_speed(const Case& c, const Particles& P) {
   for (const auto& f : c.fluids) umax = std::max(umax, std::hypot(f.velocity[0], f.velocity[1]));
   if (c.boom.enabled) umax = std::max(umax, std::abs(c.boom.speed));
   if (c.inlet.enabled) umax = std::max(umax, c.inlet.speed);
+  if (c.boom.enabled && c.boom.speed_ramp > 0 && std::isfinite(c.boom.speed_max))
+    umax = std::max(umax, c.boom.speed_max);
+  if (c.current.enabled) {
+    umax = std::max(umax, c.current.speed);
+    if (c.current.speed_ramp > 0 && std::isfinite(c.current.speed_max)) umax = std::max(umax, c.current.speed_max);
+  }
   if (c.wavemaker.enabled)
     umax = std::max(umax, std::abs(c.wavemaker.amplitude_deg) * std::numbers::pi / 180.0 * 2.0 * std::numbers::pi /
                               c.wavemaker.period * c.wavemaker.height);
@@ -318,6 +330,8 @@ Box domain_of(const Case& c, const Particles& P, double support) {
     const double m = 2.0 * support;
     double top = y1 + std::max(0.5 * (y1 - y0), m);
     if (c.boom.enabled) top += c.boom.float_height;
+    // a current flume is periodic: its domain is the flume's length exactly
+    if (c.current.enabled) return {{0.0, y0 - m}, {c.flume_length(), top}};
     return {{x0 - m, y0 - m}, {x1 + m, top}};
   }
   const Vec2 dmin = c.domain_min, dmax = c.domain_max;
@@ -376,7 +390,7 @@ Simulation::Simulation(const Case& c) : case_(c) {
     boom->set_mass_and_geometry(P, start, dx, case_.phases[static_cast<std::size_t>(case_.carrier_phase())].rho0);
     // the boom must sit inside the flume
     for (std::size_t i = start; i < P.size(); ++i)
-      if (P.x[i] < 0 || P.x[i] > case_.flume.length || P.y[i] < 0)
+      if (P.x[i] < 0 || P.x[i] > case_.flume_length() || P.y[i] < 0)
         throw CaseError(fmt::format("{}: key '{}': the boom reaches outside the flume (a particle at "
                                     "({:.3f}, {:.3f})); move boom.x0 or shorten the skirt", case_.file,
                                     P.y[i] < 0 ? "boom.skirt_length" : "boom.x0", P.x[i], P.y[i]));
@@ -426,6 +440,46 @@ Simulation::Simulation(const Case& c) : case_(c) {
     sys_->add(std::move(in));
   }
   if (case_.absorber.enabled) sys_->add(std::make_unique<Absorber>(case_.absorber));
+  if (case_.current.enabled) {
+    auto cur = std::make_unique<Current>(case_.current, case_.carrier_phase());
+    current_ = cur.get();
+    sys_->add(std::move(cur));
+    if (case_.current.sink_x >= 0) {
+      // the sink must lie behind the boom, far enough that the oil account sees every oil
+      // particle pass the trailing edge (OilTracker::update, once a step) before it is taken out
+      const double L = case_.flume_length();
+      if (case_.current.sink_x >= L)
+        throw CaseError(fmt::format("{}: key 'current.sink_x': {} m is not inside the flume (its length is {} m)",
+                                    case_.file, case_.current.sink_x, L));
+      if (boom_) {
+        const double x_trail = boom_->xc + boom_->x_trail_local;
+        if (case_.current.sink_x < x_trail + 1.0)
+          throw CaseError(fmt::format("{}: key 'current.sink_x': {} m is less than 1 m behind the boom's trailing "
+                                      "edge (x = {:.3f} m); put the sink further downstream",
+                                      case_.file, case_.current.sink_x, x_trail));
+      }
+      auto sk = std::make_unique<OilSink>(case_.current.sink_x, case_.carrier_phase(), sys_->rho0);
+      sink_ = sk.get();
+      sys_->add(std::move(sk));
+    }
+  }
+}
+
+double Simulation::oil_removed_mass() const { return sink_ ? sink_->mass() : 0.0; }
+double Simulation::oil_removed_volume() const { return sink_ ? sink_->volume() : 0.0; }
+
+void Simulation::begin_speed_rise(double t) {
+  if (boom_) boom_->begin_speed_rise(t);
+  if (current_) current_->begin_speed_rise(t);
+}
+
+double Simulation::imposed_speed(double t) const {
+  return (boom_ ? boom_->speed_at(t) : 0.0) + (current_ ? current_->target(t) : 0.0);
+}
+
+bool Simulation::speed_max_reached() const {
+  const double t = time();
+  return (boom_ && boom_->at_speed_max(t)) || (current_ && current_->at_speed_max(t));
 }
 
 double Simulation::inlet_mass_released() const { return inlet_ ? inlet_->released() : 0.0; }

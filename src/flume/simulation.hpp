@@ -13,8 +13,10 @@
 namespace boomsph {
 
 class Boom;
+class Current;
 class Flap;
 class Inlet;
+class OilSink;
 
 class Simulation {
 public:
@@ -55,6 +57,21 @@ public:
   /// The towed boom and the flap, or nullptr where the case has none.
   const Boom* boom() const { return boom_; }
   const Flap* flap() const { return flap_; }
+  /// The current's controller and its oil sink ([current]), or nullptr.
+  const Current* current() const { return current_; }
+  const OilSink* sink() const { return sink_; }
+  /// Oil taken out by the sink so far: mass (kg per metre) and volume (m^2 per metre).
+  double oil_removed_mass() const;
+  double oil_removed_volume() const;
+
+  /// The boom has met the oil at time t: a tow speed (boom.speed_ramp) or a current's target
+  /// (current.speed_ramp) that rises starts to rise then. Later calls change nothing.
+  void begin_speed_rise(double t);
+  /// The speed of the water past the boom that the case imposes at time t (m/s): the tow speed
+  /// plus the current's target speed.
+  double imposed_speed(double t) const;
+  /// A rising tow speed or current has reached its speed_max: the run ends.
+  bool speed_max_reached() const;
 
   /// The whole state, components included, for a checkpoint; load continues bit for bit.
   void save(ArchiveWriter& w) const;
@@ -68,6 +85,8 @@ private:
   Boom* boom_ = nullptr;
   Flap* flap_ = nullptr;
   Inlet* inlet_ = nullptr;
+  Current* current_ = nullptr;
+  OilSink* sink_ = nullptr;
 };
 
 }  // namespace boomsph

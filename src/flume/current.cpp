@@ -1,0 +1,83 @@
+#include "flume/current.hpp"
+
+#include "core/system.hpp"
+
+namespace boomsph {
+
+namespace {
+constexpr std::uint8_t kFluid = static_cast<std::uint8_t>(Kind::Fluid);
+}
+
+Current::Current(const CurrentDef& def, int carrier) : def_(def), carrier_(carrier) {
+  ramp_.base = def.speed;
+  ramp_.startup = def.ramp;
+  ramp_.rate = def.speed_ramp;
+  ramp_.max = def.speed_max;
+}
+
+void Current::forces(System& S) {
+  Particles& P = S.P;
+  const std::size_t n = P.size();
+  double m = 0, mu = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (P.kind[i] == kFluid && P.phase[i] == carrier_) {
+      m += P.mass[i];
+      mu += P.mass[i] * P.vx[i];
+    }
+  mean_ = m > 0 ? mu / m : 0.0;
+  // the speed error now; its integral by the step that led here (S.dt is 0 before the first)
+  const double e = target(S.t) - mean_;
+  integral_ += def_.gain_i * e * S.dt;
+  accel_ = def_.gain_p * e + integral_;
+  const double a = accel_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (P.kind[i] == kFluid) P.ax[i] += a;
+}
+
+void Current::begin_speed_rise(double t) {
+  if (def_.speed_ramp > 0 && t_rise_ < 0) t_rise_ = t;
+}
+
+void Current::save(ArchiveWriter& w) const {
+  w.pod(integral_), w.pod(accel_), w.pod(mean_), w.pod(t_rise_);
+}
+
+void Current::load(ArchiveReader& r) {
+  integral_ = r.pod<double>(), accel_ = r.pod<double>(), mean_ = r.pod<double>(), t_rise_ = r.pod<double>();
+}
+
+OilSink::OilSink(double x_sink, int carrier, std::vector<double> rho0)
+    : x_(x_sink), carrier_(carrier), rho0_(std::move(rho0)) {}
+
+void OilSink::emit(System& S) {
+  Particles& P = S.P;
+  const std::size_t n = P.size();
+  bool any = false;
+  for (std::size_t i = 0; i < n && !any; ++i) any = P.kind[i] == kFluid && P.phase[i] != carrier_ && P.x[i] > x_;
+  if (!any) return;
+  drop_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (P.kind[i] == kFluid && P.phase[i] != carrier_ && P.x[i] > x_) {
+      drop_[i] = 1;
+      mass_ += P.mass[i];
+      volume_ += P.mass[i] / rho0_[static_cast<std::size_t>(P.phase[i])];
+      ++count_;
+    }
+  P.remove_if(drop_);
+  // The particles after the first removed one have moved: the cell list and neighbour list are
+  // stale. update_neighbours rebuilds them when the particle count differs from the list's; an
+  // empty cell index says so even when another component created as many particles as this
+  // removed in the same step.
+  S.grid.cell_of.clear();
+}
+
+void OilSink::save(ArchiveWriter& w) const {
+  w.pod(mass_), w.pod(volume_), w.pod(count_);
+}
+
+void OilSink::load(ArchiveReader& r) {
+  mass_ = r.pod<double>(), volume_ = r.pod<double>(), count_ = r.pod<long>();
+}
+
+}  // namespace boomsph

@@ -1,0 +1,71 @@
+#pragma once
+// The current flume (docs/case-format.md, [current]; docs/model.md §3.10): the boom held in a
+// steady current, as in a laboratory flume. The flume is periodic along x; a uniform
+// x-acceleration on every fluid particle drives the water, set each step by a proportional-integral
+// controller so that the water's mean x-velocity follows the target speed; and a sink downstream
+// of the boom takes out the oil that reaches it, so that it does not come round the flume.
+#include <cstdint>
+#include <vector>
+
+#include "core/component.hpp"
+#include "flume/case.hpp"
+#include "flume/speed_ramp.hpp"
+
+namespace boomsph {
+
+class Current : public Component {
+public:
+  /// carrier: the water's phase, whose mean velocity is controlled.
+  Current(const CurrentDef& def, int carrier);
+  const char* name() const override { return "current"; }
+  /// Measure the water's mean x-velocity (mass-weighted, in particle order, so the same on any
+  /// thread count), update the controller and add its acceleration to every fluid particle.
+  void forces(System& S) override;
+  void save(ArchiveWriter& w) const override;
+  void load(ArchiveReader& r) override;
+
+  /// With current.speed_ramp > 0: the target starts to rise at time t (the first call counts).
+  void begin_speed_rise(double t);
+  double speed_rise_start() const { return t_rise_; }
+  /// The target mean speed at time t (m/s).
+  double target(double t) const { return ramp_.speed(t, t_rise_); }
+  bool at_speed_max(double t) const { return ramp_.at_max(t, t_rise_); }
+  /// The water's mean x-velocity and the acceleration the controller applied, at its last call.
+  double mean_speed() const { return mean_; }
+  double acceleration() const { return accel_; }
+
+private:
+  CurrentDef def_;
+  int carrier_;
+  SpeedRamp ramp_;
+  double integral_ = 0;  // the integral term (m/s^2)
+  double accel_ = 0, mean_ = 0;
+  double t_rise_ = -1;
+};
+
+/// Oil downstream of x_sink is taken out of the flume: removed from the particles, its mass and
+/// volume kept, so that the oil account still counts it as escaped (OilTracker::account).
+class OilSink : public Component {
+public:
+  OilSink(double x_sink, int carrier, std::vector<double> rho0);
+  const char* name() const override { return "oil sink"; }
+  void emit(System& S) override;
+  void save(ArchiveWriter& w) const override;
+  void load(ArchiveReader& r) override;
+
+  double x() const { return x_; }
+  /// Oil removed so far: mass (kg per metre), volume (m^2 per metre, m / rho0), particles.
+  double mass() const { return mass_; }
+  double volume() const { return volume_; }
+  long count() const { return count_; }
+
+private:
+  double x_;
+  int carrier_;
+  std::vector<double> rho0_;
+  double mass_ = 0, volume_ = 0;
+  long count_ = 0;
+  std::vector<std::uint8_t> drop_;
+};
+
+}  // namespace boomsph

@@ -1,0 +1,62 @@
+#include "flume/speed_ramp.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace boomsph {
+
+namespace {
+
+/// The integral over [a, b] of min(f, g), f and g linear there (their values at a and b).
+double integral_of_min(double a, double b, double fa, double fb, double ga, double gb) {
+  const double da = fa - ga, db = fb - gb;
+  if (da <= 0 && db <= 0) return 0.5 * (fa + fb) * (b - a);
+  if (da >= 0 && db >= 0) return 0.5 * (ga + gb) * (b - a);
+  // they cross once, at c
+  const double c = a + da / (da - db) * (b - a);
+  const double vc = fa + (fb - fa) * (c - a) / (b - a);
+  return da < 0 ? 0.5 * (fa + vc) * (c - a) + 0.5 * (vc + gb) * (b - c)
+                : 0.5 * (ga + vc) * (c - a) + 0.5 * (vc + fb) * (b - c);
+}
+
+}  // namespace
+
+double SpeedRamp::base_speed(double t) const {
+  if (startup <= 0 || t >= startup) return base;
+  return base * t / startup;
+}
+
+double SpeedRamp::base_distance(double t) const {
+  if (startup <= 0) return base * t;
+  if (t < startup) return base * t * t / (2.0 * startup);
+  return base * (0.5 * startup + (t - startup));
+}
+
+double SpeedRamp::speed(double t, double t_rise) const {
+  const double v = base_speed(t);
+  if (!(rate > 0) || t_rise < 0 || t <= t_rise) return v;
+  return std::min(max, v + rate * (t - t_rise));
+}
+
+double SpeedRamp::distance(double t, double t_rise) const {
+  const double d = base_distance(t);
+  if (!(rate > 0) || t_rise < 0 || t <= t_rise) return d;
+  // the rise: the integral over [t_rise, t] of min(rate (s - t_rise), max - base_speed(s)), in
+  // pieces on which both are linear (the start-up ends at `startup`)
+  double extra = 0;
+  double a = t_rise;
+  for (const double b : {std::clamp(startup, t_rise, t), t}) {
+    if (b <= a) continue;
+    const double ra = rate * (a - t_rise), rb = rate * (b - t_rise);
+    if (std::isinf(max)) extra += 0.5 * (ra + rb) * (b - a);
+    else extra += integral_of_min(a, b, ra, rb, max - base_speed(a), max - base_speed(b));
+    a = b;
+  }
+  return d + extra;
+}
+
+bool SpeedRamp::at_max(double t, double t_rise) const {
+  return rate > 0 && t_rise >= 0 && std::isfinite(max) && t > t_rise && speed(t, t_rise) >= max;
+}
+
+}  // namespace boomsph
