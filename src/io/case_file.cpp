@@ -579,6 +579,15 @@ Case build(const toml::table& root, const std::string& file) {
       b.skirt_angle_deg = s.in_range("skirt_angle", 0.0, -80.0, 80.0);
       b.speed = s.in_range("speed", 0.7, -20.0, 20.0);
       b.ramp = s.nonneg("ramp", 0.5);
+      b.speed_ramp = s.in_range("speed_ramp", 0.0, 0.0, 100.0);
+      if (s.has("speed_max")) {
+        if (!(b.speed_ramp > 0)) s.fail("speed_max", "is the speed at which a rising tow ends: it needs boom.speed_ramp > 0");
+        b.speed_max = s.in_range("speed_max", 0.0, 0.0, 20.0);
+        if (b.speed_max < b.speed)
+          s.fail("speed_max", fmt::format("must be at least boom.speed = {} m/s (got {})", b.speed, b.speed_max));
+      }
+      if (b.speed_ramp > 0 && b.speed < 0)
+        s.fail("speed_ramp", fmt::format("a rising tow goes toward -x: it needs boom.speed >= 0 (got {})", b.speed));
       b.mass = s.num("mass", -1);
       if (s.has("mass") && !(b.mass > 0)) s.fail("mass", "must be > 0 (kg per metre)");
       b.waterline = s.coord("waterline", c.flume.depth);
@@ -603,6 +612,41 @@ Case build(const toml::table& root, const std::string& file) {
     if (s.has("submergence")) c.failure.submergence = s.in_range("submergence", 0.0, 0.0, 100.0);
     c.failure.submergence_time = s.in_range("submergence_time", 1.0, 0.0, 1e6);
     c.failure.contact_distance = s.in_range("contact_distance", 0.5, 1e-6, 100.0);
+    c.failure.end_run = s.boolean("end_run", false);
+    s.finish();
+  }
+  {
+    Section s = top.sub("current");
+    if (s.present()) {
+      if (!c.flume.enabled) s.fail_section("[current] needs a [flume] (the current flume is a periodic flume)");
+      // the flume is periodic along x: nothing may close it or brake the current
+      if (c.wavemaker.enabled) s.fail_section("a current flume is periodic: it has no wave maker (remove [wavemaker])");
+      if (c.absorber.enabled) s.fail_section("a current flume is periodic: it has no absorber (remove [absorber])");
+      if (!c.domain_auto || c.periodic_x)
+        s.fail_section("a current flume sets its own periodic domain (remove domain.min, domain.max and domain.periodic_x)");
+      if (c.scheme == Model::Scheme::Verlet)
+        s.fail_section("the oil sink removes particles, which time.scheme = \"verlet\" does not allow; use \"position_verlet\"");
+      CurrentDef& k = c.current;
+      k.enabled = true;
+      c.periodic_x = true;
+      k.speed = s.in_range("speed", 0.5, 0.0, 20.0);
+      k.ramp = s.nonneg("ramp", 2.0);
+      k.speed_ramp = s.in_range("speed_ramp", 0.0, 0.0, 100.0);
+      if (s.has("speed_max")) {
+        if (!(k.speed_ramp > 0)) s.fail("speed_max", "is the speed at which a rising current ends: it needs current.speed_ramp > 0");
+        k.speed_max = s.in_range("speed_max", 0.0, 0.0, 20.0);
+        if (k.speed_max < k.speed)
+          s.fail("speed_max", fmt::format("must be at least current.speed = {} m/s (got {})", k.speed, k.speed_max));
+      }
+      k.gain_p = s.in_range("gain_p", 2.0, 0.0, 1e3);
+      k.gain_i = s.in_range("gain_i", 1.0, 0.0, 1e3);
+      // by default halfway from the boom to the flume's end
+      const double L = c.flume.length;
+      k.sink_x = c.boom.enabled ? c.boom.x0 + 0.5 * (L - c.boom.x0) : -1.0;
+      if (s.has("sink_x")) k.sink_x = s.in_range("sink_x", 0.0, 0.0, L);
+      if (c.boom.enabled && c.boom.speed_ramp > 0 && k.speed_ramp > 0)
+        s.fail("speed_ramp", "a rising current with a rising tow (boom.speed_ramp): give one of them");
+    }
     s.finish();
   }
   for (auto& s : top.tables("gauges")) {

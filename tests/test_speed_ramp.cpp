@@ -1,0 +1,119 @@
+// A speed that rises once the boom has met the oil (flume/speed_ramp.hpp) and a boom towed with
+// it: the speed follows the ramp, the position is its integral, the rise stops at speed_max.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/archive.hpp"
+#include "core/errors.hpp"
+#include "flume/boom.hpp"
+#include "flume/simulation.hpp"
+#include "flume/speed_ramp.hpp"
+#include "io/case_file.hpp"
+
+using namespace boomsph;
+
+namespace {
+
+// The distance by the midpoint rule on a fine grid: the exact integral to about 1e-9 m.
+double numeric_distance(const SpeedRamp& r, double t, double t_rise) {
+  const int n = 200000;
+  double d = 0;
+  for (int k = 0; k < n; ++k) d += r.speed((k + 0.5) * t / n, t_rise) * t / n;
+  return d;
+}
+
+}  // namespace
+
+TEST(SpeedRamp, SpeedRisesAtTheRateAfterTheStartAndStopsAtTheMax) {
+  SpeedRamp r;
+  r.base = 0.5, r.startup = 0.5, r.rate = 0.02, r.max = 0.9;
+  EXPECT_DOUBLE_EQ(r.speed(0.25, -1), 0.25);  // the start-up: 0.5 t / 0.5
+  EXPECT_DOUBLE_EQ(r.speed(3.0, -1), 0.5);    // no rise before the boom meets the oil
+  EXPECT_DOUBLE_EQ(r.speed(3.0, 4.0), 0.5);   // nor before it starts
+  EXPECT_NEAR(r.speed(14.0, 4.0), 0.5 + 0.02 * 10.0, 1e-15);
+  EXPECT_FALSE(r.at_max(14.0, 4.0));
+  EXPECT_DOUBLE_EQ(r.speed(30.0, 4.0), 0.9);  // 0.5 + 0.02 * 26 = 1.02, held at the max
+  EXPECT_TRUE(r.at_max(30.0, 4.0));
+  EXPECT_FALSE(r.at_max(30.0, -1));
+}
+
+TEST(SpeedRamp, DistanceIsTheIntegralOfTheSpeed) {
+  SpeedRamp r;
+  r.base = 0.5, r.startup = 0.5, r.rate = 0.02, r.max = 0.9;
+  for (const double t_rise : {-1.0, 0.2, 4.0})  // no rise; a rise that starts during the start-up; after it
+    for (const double t : {0.3, 0.5, 3.0, 10.0, 25.0, 40.0})
+      EXPECT_NEAR(r.distance(t, t_rise), numeric_distance(r, t, t_rise), 1e-8) << "t = " << t << ", rise at " << t_rise;
+  // no cap: the rise adds rate (t - t_rise)^2 / 2 to the start-up's distance
+  r.max = std::numeric_limits<double>::infinity();
+  EXPECT_NEAR(r.distance(10.0, 4.0), 0.5 * (0.25 + 9.5) + 0.01 * 36.0, 1e-12);
+  // without a rise it is the tow of boom.speed and boom.ramp, to the bit
+  for (const double t : {0.1, 0.4, 0.5, 7.0})
+    EXPECT_EQ(13.0 - r.distance(t, -1), Boom::tow_position(13.0, 0.5, 0.5, t));
+}
+
+// A boom in a small flume whose tow speed rises from the time it is told the oil is met: it moves
+// at boom.speed until then, then at the ramp, and its position is the integral of its speed.
+TEST(SpeedRamp, BoomTowedAtARisingSpeed) {
+  const Case c = parse_case(R"toml(
+[resolution]
+dx = 0.05
+[[phases]]
+name = "water"
+rho0 = 1000.0
+[time]
+end = 1.0
+[flume]
+length = 4.0
+depth = 0.6
+wall_height = 1.0
+[boom]
+x0 = 3.0
+speed = 0.3
+ramp = 0.1
+speed_ramp = 2.0
+speed_max = 0.8
+float_width = 0.3
+float_height = 0.2
+skirt_length = 0.2
+x_end = 1.0
+)toml",
+                            "ramp.toml");
+  Simulation sim(c);
+  while (sim.time() < 0.2) sim.step();
+  const Boom& b = *sim.boom();
+  EXPECT_DOUBLE_EQ(b.vx, -0.3);
+  EXPECT_DOUBLE_EQ(b.xc, Boom::tow_position(3.0, 0.3, 0.1, sim.time()));
+  const double t0 = sim.time();
+  sim.begin_speed_rise(t0);
+  sim.begin_speed_rise(t0 + 1.0);  // only the first call counts
+  EXPECT_EQ(b.speed_rise_start(), t0);
+  while (sim.time() < t0 + 0.1) sim.step();
+  const double t1 = sim.time();
+  EXPECT_NEAR(-b.vx, 0.3 + 2.0 * (t1 - t0), 1e-12);
+  EXPECT_NEAR(sim.imposed_speed(t1), -b.vx, 1e-12);
+  SpeedRamp r;
+  r.base = 0.3, r.startup = 0.1, r.rate = 2.0, r.max = 0.8;
+  EXPECT_NEAR(b.xc, 3.0 - numeric_distance(r, t1, t0), 1e-8);
+  EXPECT_FALSE(sim.speed_max_reached());
+  while (sim.time() < t0 + 0.3) sim.step();
+  EXPECT_DOUBLE_EQ(-b.vx, 0.8);  // 0.3 + 2 * 0.3 = 0.9, held at speed_max
+  EXPECT_TRUE(sim.speed_max_reached());
+  // its checkpoint keeps the rise's start
+  ArchiveWriter w;
+  sim.save(w);
+  Simulation again(c);
+  ArchiveReader rd{w.buf};
+  again.load(rd);
+  EXPECT_EQ(again.boom()->speed_rise_start(), t0);
+  EXPECT_EQ(rd.pos, w.buf.size());
+}
+
+TEST(SpeedRamp, CaseKeysAreChecked) {
+  const std::string flume = "[resolution]\ndx = 0.1\n[[phases]]\nname = \"water\"\nrho0 = 1000.0\n[time]\nend = 1.0\n"
+                            "[flume]\nlength = 4.0\ndepth = 0.6\nwall_height = 1.0\n[boom]\nx0 = 3.0\nspeed = 0.3\n";
+  EXPECT_NO_THROW(parse_case(flume + "speed_ramp = 0.01\nspeed_max = 1.0\n", "ok.toml"));
+  EXPECT_THROW(parse_case(flume + "speed_max = 1.0\n", "no-ramp.toml"), CaseError);
+  EXPECT_THROW(parse_case(flume + "speed_ramp = 0.01\nspeed_max = 0.2\n", "below.toml"), CaseError);
+  EXPECT_THROW(parse_case(flume + "speed_ramp = -0.01\n", "negative.toml"), CaseError);
+}
