@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "flume/current.hpp"
 #include "flume/oil.hpp"
 #include "flume/simulation.hpp"
 #include "io/case_file.hpp"
@@ -50,6 +51,8 @@ std::string csv_header(const Case& c, bool flume) {
   if (flume)
     h += ",oil_released,oil_not_released,oil_contained,oil_escaped,oil_escaped_fraction,oil_mass_error,boom_x,boom_y,"
          "boom_vy,boom_fx,boom_fy";
+  if (flume && c.boom.speed_ramp > 0) h += ",boom_speed";
+  if (c.current.enabled) h += ",current_target,current_speed,current_accel,oil_removed";
   return h;
 }
 
@@ -98,7 +101,11 @@ std::string csv_row(const Simulation& sim, const OilTracker& oil) {
     row += fmt::format(",{},{},{},{},{},{}", fmtnum(a.released), fmtnum(a.not_released), fmtnum(a.contained),
                        fmtnum(a.escaped), fmtnum(a.escaped_fraction), fmtnum(a.mass_error));
     row += fmt::format(",{},{},{},{},{}", fmtnum(b->xc), fmtnum(b->yc), fmtnum(b->vy), fmtnum(b->fx), fmtnum(b->fy));
+    if (c.boom.speed_ramp > 0) row += fmt::format(",{}", fmtnum(b->speed_at(sim.time())));
   }
+  if (const Current* k = sim.current())
+    row += fmt::format(",{},{},{},{}", fmtnum(k->target(sim.time())), fmtnum(k->mean_speed()), fmtnum(k->acceleration()),
+                       fmtnum(sim.oil_removed_volume()));
   return row;
 }
 
@@ -161,6 +168,10 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
     for (int k = 0; k < kFailureModes; ++k)
       mv[failure_mode_name(static_cast<FailureMode>(k))] = oil.mode_volume()[static_cast<std::size_t>(k)];
     j["escaped_volume_by_mode"] = mv;
+    // the speed of the water past the boom the case imposed (tow plus current) when it failed and
+    // at the end: with a rising speed (boom.speed_ramp, current.speed_ramp), the speed it failed at
+    j["failure_speed"] = oil.failed() ? json(sim.imposed_speed(oil.failure_time())) : json(nullptr);
+    j["speed_at_end"] = sim.imposed_speed(sim.time());
     if (const Boom* b = sim.boom()) {
       j["boom_mass"] = b->mass;
       j["boom_draft"] = b->draft;
@@ -169,7 +180,18 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
       // the boom reached boom.x_end (false: time.end, a stop or a sinking boom ended the run
       // before the whole tow, so "held" is for a shorter tow); null for a boom that is not towed
       j["tow_complete"] = v.tow_complete >= 0 ? json(v.tow_complete == 1) : json(nullptr);
+      if (c.boom.speed_ramp > 0)
+        j["speed_rise_start"] = b->speed_rise_start() >= 0 ? json(b->speed_rise_start()) : json(nullptr);
     }
+  }
+  if (const Current* k = sim.current()) {
+    j["current_target"] = k->target(sim.time());
+    j["current_speed"] = k->mean_speed();
+    j["current_accel"] = k->acceleration();
+    if (c.current.speed_ramp > 0)
+      j["speed_rise_start"] = k->speed_rise_start() >= 0 ? json(k->speed_rise_start()) : json(nullptr);
+    j["oil_removed"] = sim.oil_removed_volume();
+    j["oil_removed_particles"] = sim.sink() ? sim.sink()->count() : 0L;
   }
   return j;
 }
@@ -210,11 +232,13 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
 
   if (st.output_index == 0) do_output();
   const double eps = 1e-9 * c.t_end;
-  while (sim.time() < c.t_end - eps && !boom_reached_end(sim) && !oil.boom_lost()) {
+  while (sim.time() < c.t_end - eps && !run_is_over(sim, oil)) {
     if (c.max_steps > 0 && sim.steps() >= c.max_steps) break;
     const double cap = std::min(st.next_output, c.t_end) - sim.time();
     sim.step(cap > eps ? cap : 0);
     oil.update(sim);
+    // a tow speed or current that rises once the boom has met the oil starts to rise now
+    if (oil.t_contact() >= 0) sim.begin_speed_rise(oil.t_contact());
     ++steps_this;
     if (sim.time() >= st.next_output - eps) do_output();
     if (sim.time() >= next_ck - eps) {
@@ -265,7 +289,11 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
     if (const std::string tow = tow_words(v); !tow.empty()) {
       fmt::print("\n  {}", tow);
       if (!v.boom_lost) {
-        if (sim.time() >= c.t_end - eps)
+        if (sim.speed_max_reached())
+          fmt::print("; the rising speed reached its speed_max ({:.4g} m/s) and ended it", sim.imposed_speed(sim.time()));
+        else if (c.failure.end_run && oil.failed())
+          fmt::print("; failure.end_run ended it when the boom failed");
+        else if (sim.time() >= c.t_end - eps)
           fmt::print("; time.end = {:.4g} s ended it: continue it with: boomsph resume {} --end T", c.t_end, dir);
         else  // time.max_steps stopped it
           fmt::print("; time.max_steps = {} ended it at t = {:.4g} s: raise time.max_steps", c.max_steps, sim.time());
@@ -343,15 +371,19 @@ int resume_run(const std::string& dir, int threads_opt, bool progress, long stop
       if (end <= sim.time() * (1 + 1e-9))
         throw CaseError(fmt::format("--end {:.6g}: the run in {} is already at t = {:.6g} s; give a later time", end,
                                     dir, sim.time()));
-      if (boom_reached_end(sim) || oil.boom_lost())
-        throw CaseError(fmt::format("--end {:.6g}: the run in {} ended because its boom {} (t = {:.6g} s); a later "
+      if (run_is_over(sim, oil))
+        throw CaseError(fmt::format("--end {:.6g}: the run in {} ended because {} (t = {:.6g} s); a later "
                                     "time.end cannot continue it",
-                                    end, dir, oil.boom_lost() ? "sank to the flume bottom" : "reached boom.x_end",
+                                    end, dir,
+                                    oil.boom_lost()           ? "its boom sank to the flume bottom"
+                                    : boom_reached_end(sim)   ? "its boom reached boom.x_end"
+                                    : sim.speed_max_reached() ? "its rising speed reached speed_max"
+                                                              : "the boom failed (failure.end_run)",
                                     sim.time()));
       rj["overrides"] = overrides;
       write_file_atomic(dir + "/run.json", rj.dump(2) + "\n");
     }
-    if (sim.time() >= c.t_end * (1 - 1e-9) || boom_reached_end(sim) || oil.boom_lost()) {
+    if (sim.time() >= c.t_end * (1 - 1e-9) || run_is_over(sim, oil)) {
       fmt::print(stderr, "boomsph: {} is already finished (t = {:.6g} s)\n", dir, sim.time());
       return 0;
     }
