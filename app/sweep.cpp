@@ -15,6 +15,7 @@
 
 #include "io/case_file.hpp"
 #include "core/errors.hpp"
+#include "io/json_file.hpp"
 #include "io/output.hpp"
 #include "post/sweep.hpp"
 #include "tools.hpp"
@@ -127,7 +128,10 @@ struct SweepOpts {
 struct CriticalOpts {
   std::string case_path, out, param;
   std::vector<std::string> sets;
+  std::string method = "bisection";
   double lo = 0, hi = 0, tol = 0.02;
+  bool lo_given = false, hi_given = false;
+  double ramp = 0.01;  // m/s^2, --method ramp
   int jobs = 1;
   bool force = false;
 };
@@ -264,9 +268,155 @@ int cmd_sweep(const SweepOpts& o, int threads_opt) {
 
 // ---------- critical ----------
 
+/// The speed of the water past the boom when `param` has the value v: the tow speed plus the
+/// current's speed, one of them v when it is the param.
+double speed_past_boom(const Case& c, const std::string& param, double v) {
+  const double tow = param == "boom.speed" ? v : c.boom.enabled ? c.boom.speed : 0.0;
+  const double current = param == "current.speed" ? v : c.current.enabled ? c.current.speed : 0.0;
+  return tow + current;
+}
+
+/// What critical.json says of the case whatever the method: the draft and the densities.
+void case_keys(json& j, const Case& base) {
+  j["boom_draft"] = boom_draft(base);
+  const int w = base.phase_index("water"), oi = base.phase_index("oil");
+  j["rho_water"] = w >= 0 ? json(base.phases[static_cast<std::size_t>(w)].rho0) : json(nullptr);
+  j["rho_oil"] = oi >= 0 ? json(base.phases[static_cast<std::size_t>(oi)].rho0) : json(nullptr);
+}
+
+/// `boomsph critical --method ramp`: one run whose speed rises at o.ramp once the boom has met the
+/// oil, from o.lo up to o.hi; the critical value is the speed at which it fails.
+int cmd_critical_ramp(const CriticalOpts& o, int threads_opt) {
+  const bool tow = o.param == "boom.speed";
+  const std::string section = tow ? "boom" : "current";
+  Case base;
+  PoolJob job;
+  double t_end = 0;
+  try {
+    if (o.param != "boom.speed" && o.param != "current.speed")
+      throw CaseError(fmt::format("--method ramp raises a speed: --param boom.speed (a tow) or current.speed (a current "
+                                  "flume), not {}", o.param));
+    if (!(o.ramp > 0)) throw CaseError("--ramp must be positive (m/s per second)");
+    if (!(o.lo >= 0) || !(o.lo < o.hi)) throw CaseError("--lo must be at least 0 and below --hi");
+    base = load_case(o.case_path, o.sets);
+    if (tow && !base.boom.enabled) throw CaseError(fmt::format("{}: --param boom.speed needs a [boom]", o.case_path));
+    if (!tow && !base.current.enabled)
+      throw CaseError(fmt::format("{}: --param current.speed needs a [current] (a current flume)", o.case_path));
+    // the run: the speed starts at --lo and ends the run at --hi or when the boom fails; time.end
+    // is raised, if need be, to leave room for the whole rise (it is only a cap)
+    const double rise = (o.hi - o.lo) / o.ramp;
+    const double before = tow && o.lo > 0 ? base.boom.ramp + (base.boom.x0 - base.boom.x_end) / o.lo : 0.0;
+    t_end = std::max(base.t_end, before) + rise;
+    job.sets = o.sets;
+    for (const std::string& kv : {fmt::format("{}.speed={}", section, sweep_value_text(o.lo)),
+                                  fmt::format("{}.speed_ramp={}", section, sweep_value_text(o.ramp)),
+                                  fmt::format("{}.speed_max={}", section, sweep_value_text(o.hi)),
+                                  std::string("failure.end_run=true"), fmt::format("time.end={}", sweep_value_text(t_end))})
+      job.sets.push_back(kv);
+    base = load_case(o.case_path, job.sets);
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "boomsph: error: {}\n", e.what());
+    return 2;
+  }
+  if (launched_by_mpi() && env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1)) > 1) {
+    if (env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", 0)) != 0) return 0;
+    fmt::print("boomsph critical: under mpirun rank 0 makes the run; the other ranks leave\n");
+  }
+  const int threads = threads_opt > 0 ? threads_opt : threads_per_job(1);
+  job.name = sweep_run_name({o.param + "_ramp"}, {fmt::format("{}_from_{}_to_{}", sweep_value_text(o.ramp),
+                                                              sweep_value_text(o.lo), sweep_value_text(o.hi))});
+  job.case_path = o.case_path;
+  job.dir = o.out + "/runs/" + job.name;
+  job.log = job.dir + ".log";
+  fs::create_directories(o.out + "/runs");
+  fmt::print("boomsph critical: {} of {} rising at {} m/s per second once the boom has met the oil, from {} up to {} m/s "
+             "(time.end {} s at most), {} thread(s), into {}\n",
+             o.param, o.case_path, sweep_value_text(o.ramp), sweep_value_text(o.lo), sweep_value_text(o.hi),
+             sweep_value_text(t_end), threads, o.out);
+  if (tow) {
+    // where the tow's course ends the rise: the boom meets the oil about contact_distance before
+    // the far edge of where the oil was put, and covers the rest of the course while it speeds up
+    double x_oil = -1e300;
+    if (base.inlet.enabled) x_oil = base.inlet.x_center + 0.5 * base.inlet.width;
+    for (const auto& r : base.slicks) {
+      if (r.is_box) x_oil = std::max(x_oil, r.max[0]);
+      for (const auto& q : r.polygon) x_oil = std::max(x_oil, q[0]);
+    }
+    const double x_contact = x_oil + 0.5 * base.boom.float_width + base.failure.contact_distance;
+    const double left = std::min(base.boom.x0, x_contact) - base.boom.x_end;
+    if (x_oil > -1e300 && left >= 0) {
+      const double v_end = std::sqrt(o.lo * o.lo + 2.0 * o.ramp * left);
+      if (v_end < o.hi)
+        fmt::print("boomsph critical: note: the boom meets the oil near x = {:.3g} m and the course ends at boom.x_end = {} m, "
+                   "{:.3g} m later, at about {:.3g} m/s: above that the tow cannot test the boom (lengthen the course, "
+                   "raise --lo or the ramp)\n",
+                   std::min(base.boom.x0, x_contact), sweep_value_text(base.boom.x_end), left, v_end);
+    }
+  }
+  const std::vector<int> rcs = run_all({job}, 1, threads, o.force);
+  RunOutcome r = read_run_outcome(job.dir, rcs[0], base.failure.threshold, tow ? base.boom.x_end : Verdict::kUnknown);
+  r.values = {sweep_value_text(o.lo)};
+  fmt::print("    {}: {}\n", job.name, r.verdict_words());
+  json summary = json::object();
+  if (const auto sj = read_json_file(job.dir + "/summary.json"); sj && sj->is_object()) summary = *sj;
+  auto number = [&](const char* key) {
+    return summary.contains(key) && summary[key].is_number() ? summary[key].get<double>()
+                                                             : std::numeric_limits<double>::quiet_NaN();
+  };
+  const double failure_speed = number("failure_speed"), at_end = number("speed_at_end");
+  // the param's own part of the speed past the boom (the other part is the case's fixed speed)
+  const double fixed = speed_past_boom(base, o.param, 0.0);
+  const bool converged = r.status == "finished" && r.failed() && std::isfinite(failure_speed);
+  std::string note;
+  if (!converged) {
+    if (r.status == "finished" && r.sign() == 0)
+      note = fmt::format("held up to {} = {:.4g} m/s, where the run ended ({}): no failure below it", o.param,
+                         at_end - fixed, r.verdict.tow_complete == 1 ? "the boom reached boom.x_end" : "the speed reached --hi or time.end");
+    else
+      note = fmt::format("{}: {} (status {}, exit {})", job.name, r.verdict_words(), r.status, r.exit_status);
+  }
+  const double crit = failure_speed - fixed;
+  json j;
+  j["param"] = o.param;
+  j["method"] = "ramp";
+  j["ramp"] = o.ramp;
+  j["lo"] = o.lo;
+  j["hi"] = o.hi;
+  j["case"] = fs::absolute(o.case_path).string();
+  j["overrides"] = o.sets;
+  j["converged"] = converged;
+  j["critical_value"] = converged ? json(crit) : json(nullptr);
+  j["failure_time"] = converged ? json(number("failure_time")) : json(nullptr);
+  j["speed_rise_start"] = summary.contains("speed_rise_start") ? summary["speed_rise_start"] : json(nullptr);
+  j["speed_at_end"] = std::isfinite(at_end) ? json(at_end - fixed) : json(nullptr);
+  const double fr = densimetric_froude(base, crit + fixed);
+  j["froude"] = converged && std::isfinite(fr) ? json(fr) : json(nullptr);
+  j["froude_speed"] = converged ? json(crit + fixed) : json(nullptr);
+  case_keys(j, base);
+  if (!note.empty()) j["note"] = note;
+  j["runs"] = json::array({critical_run_json(r, o.lo)});
+  try {
+    write_file_atomic(o.out + "/critical.json", j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "boomsph: file error: {}\n", e.what());
+    return 4;
+  }
+  if (converged)
+    fmt::print("boomsph critical: {} = {:.4g} (the speed when the boom failed, at t = {:.4g} s, rising at {} m/s per "
+               "second), densimetric Froude number {:.3g} -> {}/critical.json\n",
+               o.param, crit, number("failure_time"), sweep_value_text(o.ramp), fr, o.out);
+  else
+    fmt::print("boomsph critical: not found: {} -> {}/critical.json\n", note, o.out);
+  if (pool_stop_signal()) return 128 + pool_stop_signal();
+  return converged ? 0 : 1;
+}
+
 int cmd_critical(const CriticalOpts& o, int threads_opt) {
+  if (o.method == "ramp") return cmd_critical_ramp(o, threads_opt);
   Case base;
   try {
+    if (o.method != "bisection") throw CaseError(fmt::format("--method {}: bisection or ramp", o.method));
+    if (!o.lo_given || !o.hi_given) throw CaseError("the bisection needs --lo and --hi");
     if (!(o.lo < o.hi)) throw CaseError("--lo must be below --hi");
     if (!(o.tol > 0)) throw CaseError("--tol must be positive");
     if (o.param.find('.') == std::string::npos) throw CaseError("--param must be section.key (e.g. boom.speed)");
@@ -359,6 +509,7 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
   }
   json j;
   j["param"] = o.param;
+  j["method"] = "bisection";
   j["case"] = fs::absolute(o.case_path).string();
   j["overrides"] = o.sets;
   j["tol"] = o.tol;
@@ -368,16 +519,11 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
   if (done.count(sweep_value_text(lo)) && done.count(sweep_value_text(hi)))
     j["bracket"] = json::array({critical_run_json(done.at(sweep_value_text(lo)).second, lo),
                                 critical_run_json(done.at(sweep_value_text(hi)).second, hi)});
-  const double speed = o.param == "boom.speed" ? crit : base.boom.speed;
+  const double speed = speed_past_boom(base, o.param, crit);
   const double fr = densimetric_froude(base, speed);
   j["froude"] = converged && std::isfinite(fr) ? json(fr) : json(nullptr);
   j["froude_speed"] = speed;
-  j["boom_draft"] = boom_draft(base);
-  {
-    const int w = base.phase_index("water"), oi = base.phase_index("oil");
-    j["rho_water"] = w >= 0 ? json(base.phases[static_cast<std::size_t>(w)].rho0) : json(nullptr);
-    j["rho_oil"] = oi >= 0 ? json(base.phases[static_cast<std::size_t>(oi)].rho0) : json(nullptr);
-  }
+  case_keys(j, base);
   j["monotone"] = monotone;
   if (!note.empty()) j["note"] = note;
   json runs = json::array();
@@ -425,12 +571,21 @@ void add_sweep_subcommands(CLI::App& app, int& threads) {
       "table; DIR must be on a file system every rank sees).");
   auto& c = g_crit;
   g_crit_cmd = app.add_subcommand(
-      "critical", "Find by bisection the value of one key (e.g. boom.speed) at which the boom starts to fail");
+      "critical", "Find the value of one key (e.g. boom.speed) at which the boom starts to fail: by bisection, or in one "
+                  "run whose speed rises");
   g_crit_cmd->add_option("case", c.case_path, "Case file")->required()->check(CLI::ExistingFile);
-  g_crit_cmd->add_option("--param", c.param, "The key to vary (e.g. boom.speed)")->required();
-  g_crit_cmd->add_option("--lo", c.lo, "A value at which the boom contains the oil")->required();
-  g_crit_cmd->add_option("--hi", c.hi, "A value at which it fails")->required();
-  g_crit_cmd->add_option("--tol", c.tol, "Stop when the bracket is this narrow (default 0.02)");
+  g_crit_cmd->add_option("--param", c.param, "The key to vary (e.g. boom.speed; with --method ramp: boom.speed or current.speed)")
+      ->required();
+  g_crit_cmd->add_option("--method", c.method,
+                         "bisection (default): runs at constant values, narrowing a bracket; ramp: one run whose speed "
+                         "rises at --ramp once the boom has met the oil, the answer the speed at which it fails")
+      ->check(CLI::IsMember({"bisection", "ramp"}));
+  g_crit_cmd->add_option("--lo", c.lo,
+                         "Bisection: a value at which the boom contains the oil; ramp: the speed to start at (default 0.1)");
+  g_crit_cmd->add_option("--hi", c.hi,
+                         "Bisection: a value at which it fails; ramp: the run ends when the speed reaches it (default 1.5)");
+  g_crit_cmd->add_option("--ramp", c.ramp, "With --method ramp: how fast the speed rises, m/s per second (default 0.01)");
+  g_crit_cmd->add_option("--tol", c.tol, "Bisection: stop when the bracket is this narrow (default 0.02)");
   g_crit_cmd->add_option("--set", c.sets, "Override a value in every run: section.key=value");
   g_crit_cmd->add_option("--jobs", c.jobs, "Runs at once: that many points inside the bracket per round (default 1)")
       ->check(CLI::Range(1, 1024));
@@ -439,15 +594,26 @@ void add_sweep_subcommands(CLI::App& app, int& threads) {
   g_crit_cmd->add_option("--threads", threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
   g_crit_cmd->footer(
       "Example: boomsph critical cases/paper/fig4-light.toml --param boom.speed --lo 0.1 --hi 1.0 --tol 0.02 --out crit-light\n"
+      "         boomsph critical cases/current/light.toml --param current.speed --method ramp --ramp 0.01 --out crit-current\n"
       "Writes DIR/critical.json: param, critical_value, bracket (the last contained and the first failed value with their "
       "runs), froude (U/sqrt(g D (1 - rho_oil/rho_water)), D the skirt tip's depth). An unstable run (exit 3) counts as "
       "failed when more than failure.threshold of the oil had escaped, else it has no verdict and the bisection stops. "
-      "See docs/critical-speed.md.");
+      "With --method ramp: critical_value is the speed when the boom failed (the run's summary.json failure_speed), with "
+      "method, ramp, lo, hi and failure_time; --tol and --jobs are not used. See docs/critical-speed.md.");
 }
 
 int run_sweep_subcommands(int threads) {
   if (g_sweep_cmd && *g_sweep_cmd) return cmd_sweep(g_sweep, threads);
-  if (g_crit_cmd && *g_crit_cmd) return cmd_critical(g_crit, threads);
+  if (g_crit_cmd && *g_crit_cmd) {
+    CriticalOpts o = g_crit;
+    o.lo_given = g_crit_cmd->count("--lo") > 0;
+    o.hi_given = g_crit_cmd->count("--hi") > 0;
+    if (o.method == "ramp") {
+      if (!o.lo_given) o.lo = 0.1;
+      if (!o.hi_given) o.hi = 1.5;
+    }
+    return cmd_critical(o, threads);
+  }
   return -1;
 }
 
