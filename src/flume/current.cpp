@@ -25,10 +25,11 @@ void Current::forces(System& S) {
       mu += P.mass[i] * P.vx[i];
     }
   mean_ = m > 0 ? mu / m : 0.0;
-  // the speed error now; its integral by the step that led here (S.dt is 0 before the first)
+  // the target's own rate of change (feed-forward), and proportional and integral terms on the
+  // speed error now; the integral by the step that led here (S.dt is 0 before the first step)
   const double e = target(S.t) - mean_;
   integral_ += def_.gain_i * e * S.dt;
-  accel_ = def_.gain_p * e + integral_;
+  accel_ = ramp_.slope(S.t, t_rise_) + def_.gain_p * e + integral_;
   const double a = accel_;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)

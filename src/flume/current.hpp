@@ -2,7 +2,8 @@
 // The current flume (docs/case-format.md, [current]; docs/model.md §3.10): the boom held in a
 // steady current, as in a laboratory flume. The flume is periodic along x; a uniform
 // x-acceleration on every fluid particle drives the water, set each step by a proportional-integral
-// controller so that the water's mean x-velocity follows the target speed; and a sink downstream
+// controller (with the target's own rate of change fed forward) so that the water's mean
+// x-velocity follows the target speed; and a sink downstream
 // of the boom takes out the oil that reaches it, so that it does not come round the flume.
 #include <cstdint>
 #include <vector>

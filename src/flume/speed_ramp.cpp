@@ -38,6 +38,13 @@ double SpeedRamp::speed(double t, double t_rise) const {
   return std::min(max, v + rate * (t - t_rise));
 }
 
+double SpeedRamp::slope(double t, double t_rise) const {
+  const bool rising = rate > 0 && t_rise >= 0 && t >= t_rise;
+  const double v = base_speed(t) + (rising ? rate * (t - t_rise) : 0.0);
+  if (rising && v >= max) return 0.0;
+  return (startup > 0 && t < startup ? base / startup : 0.0) + (rising ? rate : 0.0);
+}
+
 double SpeedRamp::distance(double t, double t_rise) const {
   const double d = base_distance(t);
   if (!(rate > 0) || t_rise < 0 || t <= t_rise) return d;

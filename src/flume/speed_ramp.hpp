@@ -15,6 +15,8 @@ struct SpeedRamp {
 
   /// The speed at time t, the rise having started at t_rise (negative: not started).
   double speed(double t, double t_rise) const;
+  /// The rate of change of speed() at t (m/s^2; from the right at a kink).
+  double slope(double t, double t_rise) const;
   /// The distance covered from time 0 to t: the integral of speed(), exact.
   double distance(double t, double t_rise) const;
   /// The speed of the start-up alone: base t / startup during it, base after it.
