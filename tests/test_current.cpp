@@ -1,0 +1,156 @@
+// The current flume ([current]): a periodic flume driven to a mean speed by the controller, and
+// the oil sink downstream of the boom, whose oil the account keeps as escaped.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "core/system.hpp"
+#include "flume/boom.hpp"
+#include "flume/current.hpp"
+#include "flume/oil.hpp"
+#include "flume/simulation.hpp"
+#include "io/case_file.hpp"
+
+using namespace boomsph;
+
+namespace {
+
+// A 6-m periodic flume 0.6 m deep at dx = 0.1, a short boom held at x = 2 m with a slick against
+// it, and a second slick behind the boom that the current carries to the sink at x = 4.5 m.
+const char* kTiny = R"toml(
+[resolution]
+dx = 0.1
+[[phases]]
+name = "water"
+rho0 = 1000.0
+nu = 1.0e-6
+[[phases]]
+name = "oil"
+rho0 = 850.0
+nu = 3.32e-6
+[time]
+end = 3.0
+[flume]
+length = 6.0
+depth = 0.6
+wall_height = 1.0
+[current]
+speed = 0.3
+ramp = 0.5
+sink_x = 4.5
+[[slick]]
+phase = "oil"
+min = [1.0, 0.5]
+max = [1.85, 0.62]
+[[slick]]
+phase = "oil"
+min = [3.6, 0.5]
+max = [4.2, 0.62]
+[boom]
+x0 = 2.0
+speed = 0.0
+float_width = 0.3
+float_height = 0.2
+skirt_length = 0.2
+)toml";
+
+Case tiny(const std::vector<std::string>& sets = {}) { return parse_case(kTiny, "tiny-current.toml", sets); }
+
+double mean_water_speed(const Simulation& sim) {
+  const Particles& P = sim.particles();
+  double m = 0, mu = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i) && P.phase[i] == 0) m += P.mass[i], mu += P.mass[i] * P.vx[i];
+  return mu / m;
+}
+
+}  // namespace
+
+TEST(CurrentFlume, IsPeriodicWithABottomAndNoEndWalls) {
+  const Simulation sim(tiny());
+  const System& S = sim.system();
+  EXPECT_TRUE(S.grid.periodic_x);
+  EXPECT_DOUBLE_EQ(S.grid.period, 6.0);  // 60 spacings
+  const Particles& P = sim.particles();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (P.kind[i] == static_cast<std::uint8_t>(Kind::Wall)) {
+      EXPECT_LT(P.y[i], 0.0) << "a wall above the bottom";
+    }
+    EXPECT_GE(P.x[i], 0.0);
+    EXPECT_LT(P.x[i], 6.0);
+  }
+  ASSERT_NE(sim.current(), nullptr);
+  ASSERT_NE(sim.sink(), nullptr);
+  EXPECT_DOUBLE_EQ(sim.sink()->x(), 4.5);
+  // a length that is not a whole number of spacings is rounded to one
+  EXPECT_NEAR(Simulation(tiny({"flume.length=6.04"})).system().grid.period, 6.0, 1e-12);
+}
+
+// The water starts at rest; the target rises to 0.3 m/s over 0.5 s. With the default gains
+// (2 /s, 1 /s^2) the water's mean x-velocity is within 2% of the target from t = 2 s to 3 s (the
+// boom, which blocks two thirds of this flume's depth, drags it back by about 0.04 m/s^2, which
+// the integral term takes a second or two to supply).
+TEST(CurrentFlume, ReachesItsTargetMeanSpeed) {
+  Simulation sim(tiny());
+  while (sim.time() < 0.25) sim.step();
+  EXPECT_NEAR(sim.current()->target(sim.time()), 0.3 * sim.time() / 0.5, 1e-12);
+  double worst = 0;
+  while (sim.time() < 3.0) {
+    sim.step();
+    if (sim.time() >= 2.0) worst = std::max(worst, std::abs(mean_water_speed(sim) - 0.3));
+  }
+  EXPECT_DOUBLE_EQ(sim.current()->target(sim.time()), 0.3);
+  EXPECT_LT(worst, 0.02 * 0.3) << "the mean speed strays from the target by " << worst << " m/s";
+  // what the controller measured is the water's mean velocity
+  EXPECT_NEAR(sim.current()->mean_speed(), mean_water_speed(sim), 0.01);
+}
+
+// The oil behind the boom reaches the sink and is taken out; the neighbour list is rebuilt for
+// the new count; the account keeps the removed oil as released and escaped, and its mass to 1e-12.
+TEST(CurrentFlume, SinkRemovesOilAndTheAccountKeepsIt) {
+  Simulation sim(tiny());
+  OilTracker oil(sim);
+  const Particles& P = sim.particles();
+  const System& S = sim.system();
+  auto oil_particles = [&] {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) n += P.is_fluid(i) && P.phase[i] == 1;
+    return n;
+  };
+  const std::size_t oil0 = oil_particles();
+  const double released0 = oil.account(sim).released;
+  double worst = 0;
+  while (sim.time() < 3.0) {
+    sim.step();
+    oil.update(sim);
+    const OilAccount a = oil.account(sim);
+    worst = std::max(worst, a.mass_error);
+    ASSERT_EQ(S.nlist.size(), P.size()) << "the neighbour list was not rebuilt after a removal";
+    ASSERT_EQ(S.grid.cell_of.size(), P.size());
+  }
+  ASSERT_GT(sim.sink()->count(), 0) << "no oil reached the sink";
+  EXPECT_EQ(oil_particles() + static_cast<std::size_t>(sim.sink()->count()), oil0);
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i) && P.phase[i] == 1) {
+      EXPECT_LE(P.x[i], 4.5 + 0.2) << "oil past the sink";
+    }
+  const OilAccount a = oil.account(sim);
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_NEAR(a.released, released0, 1e-12);
+  EXPECT_NEAR(a.contained + a.escaped, a.released, 1e-12);
+  EXPECT_GE(a.escaped, sim.oil_removed_volume());
+  EXPECT_NEAR(sim.oil_removed_volume(), sim.oil_removed_mass() / 850.0, 1e-15);
+}
+
+TEST(CurrentFlume, CaseKeysAreChecked) {
+  EXPECT_NO_THROW(tiny({"current.speed_ramp=0.01", "current.speed_max=1.0"}));
+  EXPECT_THROW(tiny({"current.speed_max=1.0"}), CaseError);                        // no rise to stop
+  EXPECT_THROW(tiny({"current.sink_x=6.5"}), CaseError);                          // outside the flume
+  EXPECT_THROW(Simulation(tiny({"current.sink_x=2.5"})), CaseError);              // too near the boom
+  EXPECT_THROW(tiny({"absorber.x0=5.0"}), CaseError);                             // it would brake the current
+  EXPECT_THROW(tiny({"wavemaker.amplitude=0"}), CaseError);                       // a periodic flume has no flap
+  EXPECT_THROW(tiny({"domain.min=[0,0]", "domain.max=[6,1]"}), CaseError);        // it sets its own domain
+  EXPECT_THROW(tiny({"time.scheme=\"verlet\"", "physics.kernel_correction=false", "physics.smagorinsky_cs=0"}),
+               CaseError);  // the sink removes particles
+}
