@@ -226,6 +226,68 @@ TEST(Sweep, CriticalSpeedByBisection) {
   fs::remove(log);
 }
 
+// --method ramp on the tiny flume: one run whose tow speed rises at 0.5 m/s per second from 0.5 m/s
+// once the boom has met the oil; the speed follows the ramp, failure_speed is the speed at the
+// failure time, critical.json has the keys; a --hi below it is "held up to" it, not converged.
+TEST(Sweep, CriticalSpeedByRamp) {
+  const std::string d = tmp("critical-ramp"), log = d + ".log";
+  const std::string cmd = std::string(BOOMSPH_EXE) + " --threads 1 critical " + kCase +
+                          " --param boom.speed --method ramp --lo 0.5 --hi 2.5 --ramp 0.5 --out " + d + kTiny;
+  ASSERT_EQ(sh(cmd, log), 0) << slurp(log);
+  std::ifstream in(d + "/critical.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["param"], "boom.speed");
+  EXPECT_EQ(j["method"], "ramp");
+  EXPECT_DOUBLE_EQ(j["ramp"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["lo"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["hi"].get<double>(), 2.5);
+  ASSERT_TRUE(j["converged"].get<bool>()) << j.dump(2);
+  ASSERT_EQ(j["runs"].size(), 1u);
+  EXPECT_EQ(j["runs"][0]["verdict"], "failed");
+  const std::string run = d + "/" + j["runs"][0]["run"].get<std::string>();
+  std::ifstream sj(run + "/summary.json");
+  const auto s = nlohmann::json::parse(sj);
+  const double t_rise = s["speed_rise_start"].get<double>(), t_fail = s["failure_time"].get<double>();
+  EXPECT_GT(t_rise, 0.5) << "the rise starts when the boom meets the oil, after the start-up";
+  EXPECT_GT(t_fail, t_rise);
+  // the tow: 0.5 t / 0.5 during boom.ramp = 0.5 s, 0.5 m/s until the boom meets the oil, then the ramp
+  const auto speed = [&](double t) { return std::min(2.5, std::min(1.0, t / 0.5) * 0.5 + 0.5 * std::max(0.0, t - t_rise)); };
+  EXPECT_NEAR(s["failure_speed"].get<double>(), speed(t_fail), 1e-12);
+  EXPECT_DOUBLE_EQ(j["critical_value"].get<double>(), s["failure_speed"].get<double>());
+  EXPECT_NEAR(j["failure_time"].get<double>(), t_fail, 1e-12);
+  EXPECT_EQ(s["failed"], true);
+  EXPECT_NEAR(s["simulated_time"].get<double>(), t_fail, 1e-12) << "failure.end_run ends the run at the failure";
+  const double D = 0.2 + 0.2 * std::cos(10.0 * M_PI / 180.0);
+  EXPECT_NEAR(j["froude"].get<double>(), j["critical_value"].get<double>() / std::sqrt(9.81 * D * (1 - 850.0 / 1000.0)), 1e-9);
+  // the speed column and the boom's position follow the ramp
+  const Table t = read_table(run + "/timeseries.csv");
+  ASSERT_GT(t.size(), 10u);
+  double x_prev = 10.0, t_prev = 0.0;
+  for (const auto& r : t) {
+    const double tt = std::stod(r.at("t")), v = std::stod(r.at("boom_speed")), x = std::stod(r.at("boom_x"));
+    EXPECT_NEAR(v, speed(tt), 1e-8) << "t = " << tt;
+    if (tt > t_prev) {  // the mean speed over the interval, by the trapezoid rule (exact to O(dt^2) at the kinks)
+      EXPECT_NEAR((x_prev - x) / (tt - t_prev), 0.5 * (speed(tt) + speed(t_prev)), 0.02) << "t = " << tt;
+    }
+    x_prev = x, t_prev = tt;
+  }
+  // a --hi the boom does not fail below: held up to it, no critical value, exit 1
+  const std::string held = std::string(BOOMSPH_EXE) + " --threads 1 critical " + kCase +
+                           " --param boom.speed --method ramp --lo 0.5 --hi 0.6 --ramp 0.5 --out " + d + "-held" + kTiny;
+  ASSERT_EQ(sh(held, log), 1) << slurp(log);
+  std::ifstream in2(d + "-held/critical.json");
+  const auto h = nlohmann::json::parse(in2);
+  EXPECT_FALSE(h["converged"].get<bool>());
+  EXPECT_TRUE(h["critical_value"].is_null());
+  EXPECT_NE(h["note"].get<std::string>().find("held up to boom.speed = 0.6"), std::string::npos) << h["note"];
+  // --method ramp raises a speed: another key is refused
+  EXPECT_EQ(sh(std::string(BOOMSPH_EXE) + " critical " + kCase + " --param boom.skirt_angle --method ramp --out " + d +
+                   "-bad" + kTiny, log), 2);
+  fs::remove_all(d);
+  fs::remove_all(d + "-held");
+  fs::remove(log);
+}
+
 TEST(Sweep, UnderMpirun) {
 #if !BOOMSPH_HAVE_MPI
   GTEST_SKIP() << "boomsph was built without MPI (install libopenmpi-dev and reconfigure)";
