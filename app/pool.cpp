@@ -21,6 +21,7 @@
 #include "io/json_file.hpp"
 #include "io/output.hpp"
 #include "post/process.hpp"
+#include "progress.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -93,6 +94,7 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
   auto launch = [&](std::size_t i) {
     const PoolJob& job = jobs[i];
     const JobState st = job_state(job, force);
+    Progress::clear_line();
     if (st == JobState::Finished || st == JobState::Unstable) {
       fmt::print("  {}{}: already {} with these settings: kept\n", hooks.tag, job.name,
                  st == JobState::Finished ? "finished" : "unstable");
@@ -120,6 +122,7 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
     }
     running[pid] = i;
     started[pid] = std::chrono::steady_clock::now();
+    if (hooks.started) hooks.started(i);
   };
   auto reaped = [&](pid_t pid, int st) {
     auto it = running.find(pid);
@@ -136,6 +139,7 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
                             : rc == kExitUnstable  ? std::string("went unstable (exit 3)")
                             : rc == kExitSigint || rc == kExitSigterm ? fmt::format("stopped (exit {}; it resumes from its checkpoint)", rc)
                                                    : fmt::format("failed (exit {}; see {})", rc, jobs[i].log.empty() ? jobs[i].dir + ".log" : jobs[i].log);
+    Progress::clear_line();
     fmt::print("  {}{} {}\n", hooks.tag, jobs[i].name, how);
     hooks.done(i, rc);
   };
@@ -144,6 +148,7 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
       if (!forwarded) {
         for (const auto& [pid, i] : running) ::kill(pid, SIGTERM);  // they write a checkpoint and stop
         forwarded = true;
+        Progress::clear_line();
         fmt::print(stderr, "boomsph: signal {}: stopping the runs (each writes a checkpoint); run the same command "
                            "again to resume\n", sig);
       }
@@ -186,13 +191,21 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
   sigaction(SIGTERM, &old_term, nullptr);
 }
 
-std::vector<int> run_all(const std::vector<PoolJob>& jobs, int slots, int threads, bool force) {
+std::vector<int> run_all(const std::vector<PoolJob>& jobs, int slots, int threads, bool force, Progress* progress) {
   std::vector<int> rc(jobs.size(), -1);
   std::size_t next = 0;
   PoolHooks h;
   h.next = [&]() -> long { return next < jobs.size() ? static_cast<long>(next++) : -1L; };
-  h.done = [&](std::size_t i, int r) { rc[i] = r; };
+  h.done = [&](std::size_t i, int r) {
+    rc[i] = r;
+    if (progress) progress->done(i);
+  };
+  if (progress) {
+    h.started = [&](std::size_t i) { progress->started(i); };
+    h.idle = [&] { progress->tick(); };
+  }
   run_pool(jobs, slots, threads, force, h);
+  Progress::clear_line();
   return rc;
 }
 

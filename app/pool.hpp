@@ -39,6 +39,8 @@ struct PoolHooks {
   std::function<void(std::size_t, int)> done;
   /// Called about every 20 ms while jobs run; empty: wait blocking.
   std::function<void()> idle;
+  /// When a job's process has started (not for kept jobs).
+  std::function<void(std::size_t)> started;
   /// Put before each message (e.g. "[rank 1] ").
   std::string tag;
 };
@@ -51,8 +53,11 @@ void run_pool(const std::vector<PoolJob>& jobs, int slots, int threads, bool for
 /// The signal that stopped a pool (0: none).
 int pool_stop_signal();
 
-/// run_pool over every job in order; returns the exit statuses.
-std::vector<int> run_all(const std::vector<PoolJob>& jobs, int slots, int threads, bool force);
+class Progress;
+/// run_pool over every job in order; returns the exit statuses. With `progress`, its line is kept
+/// up to date while they run.
+std::vector<int> run_all(const std::vector<PoolJob>& jobs, int slots, int threads, bool force,
+                         Progress* progress = nullptr);
 
 /// Child processes when `jobs` run at once on this machine: all cores shared among them.
 int threads_per_job(int jobs, int ranks_here = 1);

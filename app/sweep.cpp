@@ -20,6 +20,7 @@
 #include "post/sweep.hpp"
 #include "tools.hpp"
 #include "pool.hpp"
+#include "progress.hpp"
 
 #ifdef BOOMSPH_MPI
 #include <mpi.h>
@@ -353,7 +354,20 @@ int cmd_critical_ramp(const CriticalOpts& o, int threads_opt) {
                    std::min(base.boom.x0, x_contact), sweep_value_text(base.boom.x_end), left, v_end);
     }
   }
-  const std::vector<int> rcs = run_all({job}, 1, threads, o.force);
+  RunEstimate est;
+  try {
+    est = estimate_run(base);
+  } catch (const std::exception&) {
+  }
+  const JobState js = job_state(job, o.force);
+  const bool kept = js == JobState::Finished || js == JobState::Unstable;
+  const double speed = kept ? 0.0 : measure_speed(base, threads);
+  const PoolEstimate pe = estimate_pool({est}, {kept}, {js == JobState::Stopped ? run_simulated_time(job.dir) : 0.0}, 1,
+                                        threads, speed);
+  fmt::print("boomsph critical: it will take {}{}\n", pe.words,
+             est.at_most && !kept ? "; it ends sooner if the boom fails sooner" : "");
+  Progress progress("boomsph critical", {{job.name, job.dir, est.simulated, pe.walls[0]}}, 1);
+  const std::vector<int> rcs = run_all({job}, 1, threads, o.force, &progress);
   RunOutcome r = read_run_outcome(job.dir, rcs[0], base.failure.threshold, tow ? base.boom.x_end : Verdict::kUnknown);
   r.values = {sweep_value_text(o.lo)};
   fmt::print("    {}: {}\n", job.name, r.verdict_words());
@@ -441,23 +455,80 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
   fmt::print("boomsph critical: {} of {} in [{}, {}] to {}, {} run(s) at a time, {} thread(s) each, into {}\n", o.param,
              o.case_path, o.lo, o.hi, o.tol, slots, threads, o.out);
   std::map<std::string, std::pair<double, RunOutcome>> done;  // by value text
+  auto job_of = [&](double v) {
+    const std::string t = sweep_value_text(v);
+    PoolJob j;
+    j.name = sweep_run_name({o.param}, {t});
+    j.case_path = o.case_path;
+    j.sets = o.sets;
+    j.sets.push_back(o.param + "=" + t);
+    j.dir = o.out + "/runs/" + j.name;
+    j.log = j.dir + ".log";
+    return j;
+  };
+  auto estimate_of = [&](const PoolJob& j) {
+    try {
+      return estimate_run(load_case(o.case_path, j.sets));
+    } catch (const std::exception&) {
+      return RunEstimate{};
+    }
+  };
+  // how long it will take: the first round (--lo and --hi), then rounds of `slots` runs near the
+  // middle of the bracket, each shrinking it (slots + 1) times, at the speed of a few steps there
+  int rounds_left = 0;
+  for (double w = o.hi - o.lo; w > o.tol * (1 + 1e-9); w /= slots + 1) ++rounds_left;
+  const double mid = 0.5 * (o.lo + o.hi);
+  double speed = 0, mid_wall = 0;
+  {
+    const PoolJob jm = job_of(mid);
+    try {
+      speed = measure_speed(load_case(o.case_path, jm.sets), threads);
+    } catch (const std::exception&) {
+    }
+    std::vector<RunEstimate> est;
+    std::vector<bool> kept;
+    std::vector<double> until;
+    for (double v : {o.lo, o.hi}) {
+      const PoolJob j = job_of(v);
+      est.push_back(estimate_of(j));
+      const JobState js = job_state(j, o.force);
+      kept.push_back(js == JobState::Finished || js == JobState::Unstable);
+      until.push_back(js == JobState::Stopped ? run_simulated_time(j.dir) : 0.0);
+    }
+    const PoolEstimate first = estimate_pool(est, kept, until, slots, threads, speed);
+    const PoolEstimate round = estimate_pool(std::vector<RunEstimate>(static_cast<std::size_t>(slots), estimate_of(jm)),
+                                             std::vector<bool>(static_cast<std::size_t>(slots), false),
+                                             std::vector<double>(static_cast<std::size_t>(slots), 0.0), slots, threads, speed);
+    mid_wall = round.total;
+    fmt::print("boomsph critical: it will take about {} (an estimate: --lo and --hi, {}: {}; then about {} round(s) of "
+               "{} run(s) near {} = {}, {} a round)\n",
+               duration_words(first.total + rounds_left * mid_wall), duration_words(first.total), first.detail,
+               rounds_left, slots, o.param, sweep_value_text(mid), duration_words(mid_wall));
+  }
   auto evaluate = [&](const std::vector<double>& values) {
     std::vector<PoolJob> jobs;
     std::vector<double> vals;
     for (double v : values) {
       const std::string t = sweep_value_text(v);
       if (done.count(t)) continue;
-      PoolJob j;
-      j.name = sweep_run_name({o.param}, {t});
-      j.case_path = o.case_path;
-      j.sets = o.sets;
-      j.sets.push_back(o.param + "=" + t);
-      j.dir = o.out + "/runs/" + j.name;
-      j.log = j.dir + ".log";
-      jobs.push_back(j);
+      jobs.push_back(job_of(v));
       vals.push_back(std::stod(t));
     }
-    const std::vector<int> rcs = run_all(jobs, slots, threads, o.force);
+    std::vector<RunEstimate> est;
+    std::vector<bool> kept;
+    std::vector<double> until;
+    for (const auto& j : jobs) {
+      est.push_back(estimate_of(j));
+      const JobState js = job_state(j, o.force);
+      kept.push_back(js == JobState::Finished || js == JobState::Unstable);
+      until.push_back(js == JobState::Stopped ? run_simulated_time(j.dir) : 0.0);
+    }
+    const PoolEstimate pe = estimate_pool(est, kept, until, slots, threads, speed);
+    std::vector<Progress::Job> pj;
+    for (std::size_t i = 0; i < jobs.size(); ++i) pj.push_back({jobs[i].name, jobs[i].dir, est[i].simulated, pe.walls[i]});
+    Progress progress("boomsph critical", pj, slots);
+    progress.set_after(std::max(0, rounds_left) * mid_wall);
+    const std::vector<int> rcs = run_all(jobs, slots, threads, o.force, &progress);
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       RunOutcome r = read_run_outcome(jobs[i].dir, rcs[i], base.failure.threshold);
       r.values = {sweep_value_text(vals[i])};
@@ -504,6 +575,7 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
       if (new_hi == hi && new_lo == lo) break;  // cannot happen with a decided verdict everywhere
       lo = new_lo, hi = new_hi;
       fmt::print("  bracket [{}, {}]\n", sweep_value_text(lo), sweep_value_text(hi));
+      --rounds_left;
     }
     converged = note.empty() && hi - lo <= o.tol * (1 + 1e-9);
   }
@@ -519,10 +591,10 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
   if (done.count(sweep_value_text(lo)) && done.count(sweep_value_text(hi)))
     j["bracket"] = json::array({critical_run_json(done.at(sweep_value_text(lo)).second, lo),
                                 critical_run_json(done.at(sweep_value_text(hi)).second, hi)});
-  const double speed = speed_past_boom(base, o.param, crit);
-  const double fr = densimetric_froude(base, speed);
+  const double past = speed_past_boom(base, o.param, crit);
+  const double fr = densimetric_froude(base, past);
   j["froude"] = converged && std::isfinite(fr) ? json(fr) : json(nullptr);
-  j["froude_speed"] = speed;
+  j["froude_speed"] = past;
   case_keys(j, base);
   j["monotone"] = monotone;
   if (!note.empty()) j["note"] = note;

@@ -24,6 +24,7 @@
 #include "flume/simulation.hpp"
 #include "post/sweep.hpp"
 #include "pool.hpp"
+#include "progress.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -56,11 +57,13 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   // load each case first: a bad --set fails before anything runs
   // failure.threshold, for reading a run that did not finish, and boom.x_end, for the words about the tow
   std::map<std::string, double> threshold, x_end;
+  std::vector<Case> cases;
   for (const auto* r : todo) {
     try {
       const Case c = load_case(cases_dir + "/" + r->name + ".toml", sets);
       threshold[r->name] = c.failure.threshold;
       x_end[r->name] = c.boom.x_end;
+      cases.push_back(c);
     } catch (const CaseError& e) {
       fmt::print(stderr, "boomsph: error: {}\n", e.what());
       return 2;
@@ -72,8 +75,32 @@ int cmd_paper(const std::string& out, const std::string& cases_dir, const std::v
   std::vector<PoolJob> pool;
   for (const auto* r : todo)
     pool.push_back({r->name, cases_dir + "/" + r->name + ".toml", sets, out + "/" + r->name, out + "/" + r->name + ".log"});
+  // how long it will take: each case's particles and steps, at the speed of a few steps of the
+  // first one to run
+  std::vector<RunEstimate> est;
+  std::vector<bool> kept;
+  std::vector<double> done_until;
+  const Case* first = nullptr;
+  for (std::size_t i = 0; i < pool.size(); ++i) {
+    try {
+      est.push_back(estimate_run(cases[i]));
+    } catch (const std::exception&) {
+      est.emplace_back();  // the run will say what is wrong
+    }
+    const JobState js = job_state(pool[i], force);
+    kept.push_back(js == JobState::Finished || js == JobState::Unstable);
+    done_until.push_back(js == JobState::Stopped ? run_simulated_time(pool[i].dir) : 0.0);
+    if (!kept.back() && !first) first = &cases[i];
+  }
+  const double speed = first ? measure_speed(*first, threads) : 0.0;
+  const PoolEstimate pe = estimate_pool(est, kept, done_until, jobs, threads, speed);
+  fmt::print("boomsph paper: it will take {}\n", pe.words);
+  std::vector<Progress::Job> progress_jobs;
+  for (std::size_t i = 0; i < pool.size(); ++i)
+    progress_jobs.push_back({pool[i].name, pool[i].dir, est[i].simulated, pe.walls[i]});
+  Progress progress("boomsph paper", progress_jobs, jobs);
   std::map<std::string, int> status;
-  const std::vector<int> rcs = run_all(pool, jobs, threads, force);
+  const std::vector<int> rcs = run_all(pool, jobs, threads, force, &progress);
   for (std::size_t i = 0; i < todo.size(); ++i) status[todo[i]->name] = rcs[i];
   // the tables
   json pj = json::array();
