@@ -154,6 +154,14 @@ const std::map<std::string, std::string>& summary_labels() {
       {"boom_draft", "Boom draft (m)"},
       {"boom_x", "Boom x at the end (m)"},
       {"boom_y", "Boom y at the end (m)"},
+      {"failure_speed", "Speed past the boom at the failure (m/s)"},
+      {"speed_at_end", "Speed past the boom at the end (m/s)"},
+      {"speed_rise_start", "The speed started to rise at (s)"},
+      {"current_target", "Current: target mean speed at the end (m/s)"},
+      {"current_speed", "Current: the water's mean speed at the end (m/s)"},
+      {"current_accel", "Current: driving acceleration at the end (m/s²)"},
+      {"oil_removed", "Oil taken out downstream (m² per m)"},
+      {"oil_removed_particles", "Oil particles taken out downstream"},
   };
   return m;
 }
@@ -294,10 +302,30 @@ std::string parameters_html(const Case& c, const json& summary) {
                                       num(c.inlet.duration)));
   }
   if (!c.slicks.empty()) s += row("Initial slicks", std::to_string(c.slicks.size()));
+  if (c.current.enabled) {
+    const auto& k = c.current;
+    s += row("Current", fmt::format("periodic flume {} m long; the water's mean speed held at {} m/s after a {}-s start{} "
+                                    "(PI controller, gains {} /s and {} /s²){}",
+                                    num(c.flume_length()), num(k.speed), num(k.ramp),
+                                    k.speed_ramp > 0 ? fmt::format(", rising at {} m/s² once the boom meets the oil{}",
+                                                                   num(k.speed_ramp),
+                                                                   std::isfinite(k.speed_max) ? fmt::format(" up to {} m/s", num(k.speed_max)) : std::string())
+                                                     : std::string(),
+                                    num(k.gain_p), num(k.gain_i),
+                                    k.sink_x >= 0 ? fmt::format("; oil past x = {} m is taken out", num(k.sink_x)) : std::string()));
+  }
   if (c.boom.enabled) {
     const auto& b = c.boom;
-    s += row("Boom", fmt::format("towed at {} m/s (ramp {} s) from x = {} m to x = {} m", num(b.speed), num(b.ramp),
-                                 num(b.x0), num(b.x_end)));
+    if (b.speed == 0 && !(b.speed_ramp > 0))
+      s += row("Boom", fmt::format("held in place at x = {} m", num(b.x0)));
+    else
+      s += row("Boom", fmt::format("towed at {} m/s (ramp {} s){} from x = {} m to x = {} m", num(b.speed), num(b.ramp),
+                                   b.speed_ramp > 0
+                                       ? fmt::format(", the speed rising at {} m/s² once the boom meets the oil{}",
+                                                     num(b.speed_ramp),
+                                                     std::isfinite(b.speed_max) ? fmt::format(", up to {} m/s", num(b.speed_max)) : std::string())
+                                       : std::string(),
+                                   num(b.x0), num(b.x_end)));
     s += row("Boom shape", b.shapes.empty()
                                ? fmt::format("float {} m × {} m, skirt {} m at {}° to the vertical", num(b.float_width),
                                              num(b.float_height), num(b.skirt_length), num(b.skirt_angle_deg))
