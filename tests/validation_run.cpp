@@ -30,6 +30,11 @@ int sh(const std::string& args) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 255;
 }
 using tu::slurp;
+/// The same, with its standard output and error in `log`.
+int sh_log(const std::string& args, const std::string& log) {
+  const int rc = std::system((std::string(BOOMSPH_EXE) + " " + args + " > " + log + " 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 255;
+}
 // A small flume run with every moving part: flap, inlet, absorber, towed heaving boom.
 const std::string kFlume = " --no-progress --set resolution.dx=0.15 --set time.end=0.4 --set time.output_interval=0.1 "
                            "--set boom.x0=9.0 --set output.pictures=[]";
@@ -249,9 +254,12 @@ TEST(Run, MeasureInterpolatesSnapshots) {
 }
 
 TEST(Run, PaperCommandWritesItsTables) {
-  const std::string d = tmp("paper");
-  ASSERT_EQ(sh("paper --out " + d + " --only fig5-u03 --only fig6-plus30 --jobs 2 --threads 2 --set resolution.dx=0.25 "
-               "--set time.end=0.2 --set output.pictures=[]"), 0);
+  const std::string d = tmp("paper"), log = d + ".log";
+  ASSERT_EQ(sh_log("paper --out " + d + " --only fig5-u03 --only fig6-plus30 --jobs 2 --threads 2 --set resolution.dx=0.25 "
+                   "--set time.end=0.2 --set output.pictures=[]", log), 0);
+  // before it starts, how long it will take, as an estimate
+  EXPECT_NE(slurp(log).find("boomsph paper: it will take about "), std::string::npos) << slurp(log);
+  EXPECT_NE(slurp(log).find("(an estimate: 2 run(s) of about "), std::string::npos) << slurp(log);
   // --threads sets each run's OpenMP threads (the default would share the cores among the 2 runs)
   EXPECT_NE(slurp(d + "/fig5-u03/summary.json").find("\"threads\": 2"), std::string::npos);
   for (const char* f : {"paper.md", "paper.json", "index.html", "fig5-u03/summary.json", "fig6-plus30/report.html"})
@@ -272,9 +280,10 @@ TEST(Run, PaperCommandWritesItsTables) {
   EXPECT_NE(md.find("fig6-plus30"), std::string::npos);
   // run again with the same settings: the finished runs are kept, not run again
   const auto before = fs::last_write_time(d + "/fig5-u03/summary.json");
-  ASSERT_EQ(sh("paper --out " + d + " --only fig5-u03 --jobs 1 --set resolution.dx=0.25 --set time.end=0.2 "
-               "--set output.pictures=[]"), 0);
+  ASSERT_EQ(sh_log("paper --out " + d + " --only fig5-u03 --jobs 1 --set resolution.dx=0.25 --set time.end=0.2 "
+                   "--set output.pictures=[]", log), 0);
   EXPECT_EQ(fs::last_write_time(d + "/fig5-u03/summary.json"), before);
+  EXPECT_NE(slurp(log).find("it will take no time: nothing to run (every run is kept)"), std::string::npos) << slurp(log);
   // a bad --set stops before anything runs
   EXPECT_EQ(sh("paper --out " + d + "-bad --only fig5-u03 --set boom.speed=abc"), 2);
   EXPECT_FALSE(fs::exists(d + "-bad"));
@@ -282,6 +291,7 @@ TEST(Run, PaperCommandWritesItsTables) {
   EXPECT_EQ(sh("paper --out " + d + "-bad --only fig9-u07"), 2);
   EXPECT_FALSE(fs::exists(d + "-bad"));
   fs::remove_all(d);
+  fs::remove(log);
 }
 
 TEST(Run, UnstableRunStopsWithExit3AndNamesTheParticle) {

@@ -234,6 +234,9 @@ TEST(Sweep, CriticalSpeedByRamp) {
   const std::string cmd = std::string(BOOMSPH_EXE) + " --threads 1 critical " + kCase +
                           " --param boom.speed --method ramp --lo 0.5 --hi 2.5 --ramp 0.5 --out " + d + kTiny;
   ASSERT_EQ(sh(cmd, log), 0) << slurp(log);
+  // it said how long it would take before it started, as an estimate
+  EXPECT_NE(slurp(log).find("boomsph critical: it will take at most about "), std::string::npos) << slurp(log);
+  EXPECT_NE(slurp(log).find("(an estimate: 1 run(s) of about "), std::string::npos) << slurp(log);
   std::ifstream in(d + "/critical.json");
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["param"], "boom.speed");
@@ -285,6 +288,32 @@ TEST(Sweep, CriticalSpeedByRamp) {
                    "-bad" + kTiny, log), 2);
   fs::remove_all(d);
   fs::remove_all(d + "-held");
+  fs::remove(log);
+}
+
+// A run whose tow speed rises, stopped after the rise has started and resumed, ends bit-identical
+// to an uninterrupted one (the boom's checkpoint keeps when the rise started).
+TEST(Sweep, RisingTowResumesBitIdentical) {
+  const std::string whole = tmp("rise-whole"), parts = tmp("rise-parts"), log = whole + ".log";
+  std::string run = std::string(BOOMSPH_EXE) + " --threads 1 run " + kCase + " --no-progress --set boom.speed=0.5 "
+                    "--set boom.speed_ramp=0.5 --set boom.speed_max=2.5 --set failure.end_run=true";
+  for (const auto& s : kTinySets) run += " --set " + s;
+  run += " --set time.end=6";
+  ASSERT_EQ(sh(run + " --out " + whole, log), 0) << slurp(log);
+  ASSERT_EQ(sh(run + " --out " + parts + " --stop-after-steps 4000", log), 143) << slurp(log);
+  {
+    std::ifstream in(parts + "/summary.json");
+    const auto s = nlohmann::json::parse(in);
+    ASSERT_TRUE(s["speed_rise_start"].is_number()) << "the stop should come after the rise has started";
+  }
+  ASSERT_EQ(sh(std::string(BOOMSPH_EXE) + " --threads 2 resume " + parts + " --no-progress", log), 0) << slurp(log);
+  EXPECT_EQ(slurp(whole + "/timeseries.csv"), slurp(parts + "/timeseries.csv"));
+  std::ifstream a(whole + "/summary.json"), b(parts + "/summary.json");
+  const auto sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
+  for (const char* k : {"failure_speed", "failure_time", "speed_rise_start", "steps", "boom_x", "boom_y"})
+    EXPECT_EQ(sa[k], sb[k]) << k;
+  fs::remove_all(whole);
+  fs::remove_all(parts);
   fs::remove(log);
 }
 
