@@ -90,15 +90,22 @@ double measure_speed(const Case& c, int threads) {
     Simulation sim(c);
     sim.step();  // the first step makes the first neighbour list and rates
     sim.step();
-    const auto t0 = std::chrono::steady_clock::now();
-    long n = 0;
-    double wall = 0;
-    while (n < 5 || (wall < 1.0 && n < 500)) {
-      sim.step();
-      ++n;
-      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // chunks of 5 steps for about 1.5 s (at least 4 chunks): the median chunk, so that a moment
+    // when other work took the cores does not make the estimate
+    std::vector<double> rates;
+    const auto start = std::chrono::steady_clock::now();
+    double total = 0;
+    while (rates.size() < 4 || (total < 1.5 && rates.size() < 200)) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < 5; ++k) sim.step();
+      const auto t1 = std::chrono::steady_clock::now();
+      const double w = std::chrono::duration<double>(t1 - t0).count();
+      if (w > 0) rates.push_back(5.0 * static_cast<double>(sim.fluid_count()) / w);
+      total = std::chrono::duration<double>(t1 - start).count();
     }
-    return wall > 0 ? static_cast<double>(sim.fluid_count()) * static_cast<double>(n) / wall : 0.0;
+    if (rates.empty()) return 0.0;
+    std::nth_element(rates.begin(), rates.begin() + static_cast<long>(rates.size() / 2), rates.end());
+    return rates[rates.size() / 2];
   } catch (const std::exception&) {
     return 0.0;
   }

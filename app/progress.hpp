@@ -32,7 +32,8 @@ RunEstimate estimate_run(const Case& c);
 double tow_contact_x(const Case& c);
 
 /// Fluid-particle steps per second of the case on `threads` OpenMP threads, measured over a few
-/// steps after the first; 0 when the case cannot be stepped.
+/// steps after the first (the median of chunks of 5 steps over about 1.5 s); 0 when the case cannot
+/// be stepped.
 double measure_speed(const Case& c, int threads);
 
 /// The simulated time of the last row of DIR/timeseries.csv (a stopped run's progress); 0 if none.
