@@ -1,9 +1,11 @@
 #pragma once
 // The towed boom (paper §3.1; docs/model.md §3.5): a float with a skirt hanging from it, towed
-// toward -x at a prescribed speed (after a linear ramp) and free to heave (and, as an option, to
-// rotate) under its weight and the fluid's force (22)-(23).
+// toward -x at a prescribed speed (after a linear ramp; with boom.speed_ramp, rising further once
+// it has met the oil) and free to heave (and, as an option, to rotate) under its weight and the
+// fluid's force (22)-(23).
 #include "core/rigid_body.hpp"
 #include "flume/case.hpp"
+#include "flume/speed_ramp.hpp"
 
 namespace boomsph {
 
@@ -56,6 +58,8 @@ public:
 
   void kick(System& S, double dt) override;
   void drift(System& S, double dt) override;
+  /// The body's pose, the impulses since take_mean_force and, with boom.speed_ramp, the rise's
+  /// start (the time the boom met the oil).
   void save(ArchiveWriter& w) const override;
   void load(ArchiveReader& r) override;
 
@@ -63,9 +67,19 @@ public:
   /// last call (over every half step, not sampled at one); NaN when no time has passed. Resets.
   Vec2 take_mean_force();
 
-  /// The tow: position and speed of the centre along x at time t.
+  /// The tow at constant speed U after a start-up ramp: position and speed of the centre along x
+  /// at time t.
   static double tow_position(double x0, double U, double ramp, double t);
   static double tow_speed(double U, double ramp, double t);
+
+  /// With boom.speed_ramp > 0: the tow speed starts to rise at time t (the first call counts).
+  void begin_speed_rise(double t);
+  /// When the rise started; negative before it has (or without boom.speed_ramp).
+  double speed_rise_start() const { return t_rise_; }
+  /// The tow speed (toward -x) at time t, with the rise as it stands.
+  double speed_at(double t) const { return ramp_.speed(t, t_rise_); }
+  /// The rise has reached boom.speed_max.
+  bool at_speed_max(double t) const { return ramp_.at_max(t, t_rise_); }
 
   const BoomDef& def() const { return def_; }
   double y_design = 0;       // the design (rest) position of the centre
@@ -80,6 +94,8 @@ private:
   BoomDesign design_;
   double impulse_x_ = 0, impulse_y_ = 0, impulse_t_ = 0;  // since take_mean_force
   double g_;  // vertical gravity (m/s^2, negative down)
+  SpeedRamp ramp_;
+  double t_rise_ = -1;
 };
 
 }  // namespace boomsph
