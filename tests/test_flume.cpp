@@ -110,6 +110,18 @@ TEST(Flume, VerletSchemeMovesTheBodiesAndReleasesOil) {
   expect_components_move({"time.scheme=\"verlet\"", "physics.kernel_correction=false", "physics.smagorinsky_cs=0"});
 }
 
+// The inlet releases all it should where flume.depth is not a whole number of spacings: the
+// water is filled to the nearest whole cell, here 13 rows of 0.05 m for a depth of 0.63 m, so its
+// top lies 0.02 m above flume.depth; rows made half a spacing above flume.depth would overlap the
+// water's top row and never be made (they were not, and no oil came in).
+TEST(Flume, InletReleasesAboveWaterFilledAboveTheDepth) {
+  for (const char* depth : {"flume.depth=0.6", "flume.depth=0.63"}) {
+    Simulation sim(small_flume({depth, "wavemaker.amplitude=0", "boom.speed=0.01", "inlet.duration=0.15"}));
+    while (sim.time() < 0.2) sim.step();
+    EXPECT_NEAR(sim.inlet_mass_released(), sim.inlet_mass_planned(), 1e-9 * sim.inlet_mass_planned()) << depth;
+  }
+}
+
 TEST(Flume, AbsorberDragsOnlyInsideItsZone) {
   Simulation sim(small_flume());
   System& S = sim.system();

@@ -9,8 +9,9 @@ namespace boomsph {
 
 class Inlet : public Component {
 public:
-  /// still_level: the still-water surface (the zone starts half a spacing above it unless
-  /// def.y is set); rho: the oil's rest density.
+  /// still_level: the still-water surface, or the top of the fluid under the inlet where that is
+  /// higher (the zone starts half a spacing above it unless def.y is set); rho: the oil's rest
+  /// density.
   Inlet(const InletDef& def, double dx, double still_level, double rho);
   const char* name() const override { return "inlet"; }
   void emit(System& S) override;

@@ -439,7 +439,17 @@ Simulation::Simulation(const Case& c) : case_(c) {
   }
   for (RigidBody* b : sys_->bodies()) b->place_particles(*sys_);
   if (case_.inlet.enabled) {
-    auto in = std::make_unique<Inlet>(case_.inlet, dx, still_level_,
+    // the inlet's rows start half a spacing above the fluid under it: the still level, or the top
+    // of the fluid's lattice where that lies higher (flume.depth is filled to the nearest whole
+    // cell, up to dx/2 above it); a row any lower would overlap the top row and never be made
+    double surface = still_level_;
+    {
+      const Particles& Q = sys_->P;
+      const double x0 = case_.inlet.x_center - 0.5 * case_.inlet.width, x1 = case_.inlet.x_center + 0.5 * case_.inlet.width;
+      for (std::size_t i = 0; i < Q.size(); ++i)
+        if (Q.is_fluid(i) && Q.x[i] >= x0 && Q.x[i] <= x1) surface = std::max(surface, Q.y[i] + 0.5 * dx);
+    }
+    auto in = std::make_unique<Inlet>(case_.inlet, dx, surface,
                                       case_.phases[static_cast<std::size_t>(case_.inlet.phase)].rho0);
     inlet_ = in.get();
     sys_->add(std::move(in));
