@@ -261,7 +261,8 @@ TEST(Sweep, CriticalSpeedByRamp) {
   EXPECT_NEAR(j["failure_time"].get<double>(), t_fail, 1e-12);
   EXPECT_EQ(s["failed"], true);
   EXPECT_NEAR(s["simulated_time"].get<double>(), t_fail, 1e-12) << "failure.end_run ends the run at the failure";
-  const double D = 0.2 + 0.2 * std::cos(10.0 * M_PI / 180.0);
+  // D at rest: the physical boom (B/W = 4) floats its 0.4 m float 0.4 / 4 deep, the 0.2 m skirt at 10°
+  const double D = 0.4 / 4 + 0.2 * std::cos(10.0 * M_PI / 180.0);
   EXPECT_NEAR(j["froude"].get<double>(), j["critical_value"].get<double>() / std::sqrt(9.81 * D * (1 - 850.0 / 1000.0)), 1e-9);
   // the speed column and the boom's position follow the ramp
   const Table t = read_table(run + "/timeseries.csv");
@@ -301,7 +302,8 @@ TEST(Sweep, RisingTowResumesBitIdentical) {
   for (const auto& s : kTinySets) run += " --set " + s;
   run += " --set time.end=6";
   ASSERT_EQ(sh(run + " --out " + whole, log), 0) << slurp(log);
-  ASSERT_EQ(sh(run + " --out " + parts + " --stop-after-steps 4000", log), 143) << slurp(log);
+  // the boom meets the oil at about t = 2.96 s (step 4200) and fails at step 5967
+  ASSERT_EQ(sh(run + " --out " + parts + " --stop-after-steps 5000", log), 143) << slurp(log);
   {
     std::ifstream in(parts + "/summary.json");
     const auto s = nlohmann::json::parse(in);
