@@ -75,6 +75,10 @@ BoomDesign boom_design(const Case& c) {
 
 Boom::Boom(int index, const BoomDef& def, const BoomDesign& design, Vec2 gravity)
     : RigidBody(index, "boom"), def_(def), design_(design), g_(gravity[1]) {
+  ramp_.base = def.speed;
+  ramp_.startup = def.ramp;
+  ramp_.rate = def.speed_ramp;
+  ramp_.max = def.speed_max;
   def_.x0 = design.x0;
   xc = def_.x0;
   yc = design.y_start;
@@ -186,9 +190,17 @@ void Boom::kick(System& S, double dt) {
 
 void Boom::drift(System& S, double dt) {
   const double t1 = S.t + dt;
-  xc = tow_position(def_.x0, def_.speed, def_.ramp, t1);
-  vx = -tow_speed(def_.speed, def_.ramp, t1);
-  acc_x = def_.ramp > 0 && t1 < def_.ramp ? -def_.speed / def_.ramp : 0.0;  // the tow's ramp
+  if (t_rise_ < 0) {
+    xc = tow_position(def_.x0, def_.speed, def_.ramp, t1);
+    vx = -tow_speed(def_.speed, def_.ramp, t1);
+    acc_x = def_.ramp > 0 && t1 < def_.ramp ? -def_.speed / def_.ramp : 0.0;  // the tow's ramp
+  } else {
+    // a speed that rises: the position is the exact integral of the speed since t = 0, and the
+    // acceleration that of the start-up and the rise (none once it has reached speed_max)
+    xc = def_.x0 - ramp_.distance(t1, t_rise_);
+    vx = -ramp_.speed(t1, t_rise_);
+    acc_x = -ramp_.slope(t1, t_rise_);
+  }
   if (def_.free_heave) yc += dt * vy;
   if (def_.free_rotation) theta += dt * omega;
   place_particles(S);
@@ -201,14 +213,20 @@ Vec2 Boom::take_mean_force() {
   return f;
 }
 
+void Boom::begin_speed_rise(double t) {
+  if (def_.speed_ramp > 0 && t_rise_ < 0) t_rise_ = t;
+}
+
 void Boom::save(ArchiveWriter& w) const {
   RigidBody::save(w);
-  for (double v : {impulse_x_, impulse_y_, impulse_t_}) w.pod(v);
+  // after the body's pose, in this order: the impulses since take_mean_force, then the start of
+  // the speed's rise (negative when it has not started or the case has no boom.speed_ramp)
+  for (double v : {impulse_x_, impulse_y_, impulse_t_, t_rise_}) w.pod(v);
 }
 
 void Boom::load(ArchiveReader& r) {
   RigidBody::load(r);
-  for (double* v : {&impulse_x_, &impulse_y_, &impulse_t_}) *v = r.pod<double>();
+  for (double* v : {&impulse_x_, &impulse_y_, &impulse_t_, &t_rise_}) *v = r.pod<double>();
 }
 
 }  // namespace boomsph

@@ -20,7 +20,8 @@ inline bool point_in_polygon(const Polygon& poly, const Vec2& q) {
   return in;
 }
 
-/// How many dx-wide cells a region `extent` long is filled with: the nearest whole number.
+/// How many dx-wide cells a region `extent` long is filled with: the nearest whole number, a half
+/// rounded down.
 double cells_along(double extent, double dx);
 
 /// The centres of the dx x dx lattice cells inside a region (box or polygon), appended to out:

@@ -14,8 +14,10 @@
 namespace boomsph {
 
 namespace {
-// version 06: the boom keeps the impulse of its interval mean force (version 05 and earlier cannot be resumed)
-constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '6'};
+// version 05: the components write their own state (version 04 and earlier cannot be resumed);
+// 06: the bodies' accelerations and the boom's force impulses; 07: the boom's speed-rise start
+// after its impulses, in every case, and the current's controller and oil sink
+constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '7'};
 }  // namespace
 
 void write_checkpoint(const std::string& dir, const Simulation& sim, const OilTracker& oil, const RunState& st,
