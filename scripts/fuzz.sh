@@ -22,7 +22,7 @@ pkg=($(pkg-config --cflags tomlplusplus))
 flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fopenmp -Isrc "${pkg[@]}"
        -DBOOMSPH_VERSION="\"fuzz\"" -DBOOMSPH_SOURCE_DIR="\"$PWD\""
        -fsanitize=address,undefined -fno-sanitize-recover=all)
-libs=(-ltomlplusplus -lfmt)
+libs=(-ltomlplusplus -lfmt -lhwy)
 
 # Objects of the layers the loader and the set-up need (src/core, src/flume, src/io), instrumented
 # for coverage but without libFuzzer's main; rebuilt when the source or any header is newer than
