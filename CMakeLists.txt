@@ -30,6 +30,9 @@ endif()
 if(BOOMSPH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # the pair passes for one instruction set only (the compiler's baseline): instrumented, the
+  # Highway templates for every set take the compiler over a quarter of an hour
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/pair_passes.cpp PROPERTIES COMPILE_DEFINITIONS HWY_COMPILE_ONLY_STATIC=1)
 endif()
 
 # The layers, each a library (docs/architecture.md): core (the SPH solver; OpenMP and Highway,

@@ -176,6 +176,14 @@ HWY_INLINE bool geometry(const Frame& fr, double xa, double ya, const std::uint3
     // float lanes: the separations in double, half a vector at a time, then rounded to float
     const hn::RebindToSigned<D> di32;
     g.vi = m < N ? hn::MaskedLoad(hn::FirstN(di32, m), di32, src) : hn::LoadU(di32, src);
+#if HWY_TARGET == HWY_SCALAR
+    // one lane: no halves; the separation in double for that lane
+    const hn::Rebind<double, D> dd;
+    VecT<decltype(dd)> rxd, ryd;
+    separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), hn::PromoteTo(hn::Rebind<int64_t, D>(), g.vi), rxd, ryd);
+    rx = hn::DemoteTo(d, rxd);
+    ry = hn::DemoteTo(d, ryd);
+#else
     const hn::Half<D> dh;
     const hn::Rebind<double, decltype(dh)> dd;
     const hn::Rebind<int64_t, decltype(dh)> di64;
@@ -185,6 +193,7 @@ HWY_INLINE bool geometry(const Frame& fr, double xa, double ya, const std::uint3
     separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), hi, rxh, ryh);
     rx = hn::Combine(d, hn::DemoteTo(dh, rxh), hn::DemoteTo(dh, rxl));
     ry = hn::Combine(d, hn::DemoteTo(dh, ryh), hn::DemoteTo(dh, ryl));
+#endif
   }
   const V r2 = hn::Add(hn::Mul(rx, rx), hn::Mul(ry, ry));
   auto in = hn::Lt(r2, C(d, fr.support2));
@@ -254,11 +263,15 @@ HWY_INLINE double sum(VecT<D> v) {
   if constexpr (sizeof(hn::TFromD<D>) == 8) {
     return hn::GetLane(hn::SumOfLanes(D(), v));
   } else {
+#if HWY_TARGET == HWY_SCALAR
+    return hn::GetLane(hn::PromoteTo(hn::Rebind<double, D>(), v));  // one lane
+#else
     // float lanes: add the two halves in double
     const hn::Half<D> dh;
     const hn::Rebind<double, decltype(dh)> dd;
     const auto lo = hn::PromoteTo(dd, hn::LowerHalf(v)), hi = hn::PromoteTo(dd, hn::UpperHalf(dh, v));
     return hn::GetLane(hn::SumOfLanes(dd, hn::Add(lo, hi)));
+#endif
   }
 }
 
