@@ -19,8 +19,10 @@ mkdir -p "$out/obj" "$out/corpus" "$out/artifacts"
 
 # shellcheck disable=SC2207
 pkg=($(pkg-config --cflags tomlplusplus))
+# HWY_COMPILE_ONLY_STATIC: the pair passes for the baseline instruction set only (instrumented for
+# every set they take the compiler a quarter of an hour)
 flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fopenmp -Isrc "${pkg[@]}"
-       -DBOOMSPH_VERSION="\"fuzz\"" -DBOOMSPH_SOURCE_DIR="\"$PWD\""
+       -DBOOMSPH_VERSION="\"fuzz\"" -DBOOMSPH_SOURCE_DIR="\"$PWD\"" -DHWY_COMPILE_ONLY_STATIC=1
        -fsanitize=address,undefined -fno-sanitize-recover=all)
 libs=(-ltomlplusplus -lfmt -lhwy)
 
