@@ -1,19 +1,21 @@
-// libFuzzer target for case files: parse_case on arbitrary bytes and, when the case loads,
-// build its particles (boomsph::Simulation), so the geometry code is fuzzed too.
+// libFuzzer target for case files: parse_case (the loader and every check of the case) on
+// arbitrary bytes and, when the case loads, the fill of its fluid and slick regions, polygon
+// walls and boom shapes (flume/geometry), so the geometry code is fuzzed too. It links what
+// loading and checking a case needs (src/io/case_file, src/io/files, src/flume/geometry, and
+// src/core/kernel for the kernel's names) and none of the solver's passes, so its instrumented
+// build takes seconds.
 // A CaseError is the expected answer to bad input; anything else that escapes (another
 // exception, a crash, a sanitizer report, a hang) is a finding.
 // Build and run: scripts/fuzz.sh [SECONDS]
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
-#include "io/case_file.hpp"
 #include "core/errors.hpp"
-#include "flume/simulation.hpp"
+#include "flume/geometry.hpp"
+#include "io/case_file.hpp"
 
 namespace {
 
@@ -36,8 +38,7 @@ struct Box {
 
 double span_cells(double a, double b, double dx) { return std::max(0.0, b - a) / dx + 1.0; }
 
-/// An upper bound on the particles the case creates (like the one in src/setup.cpp) and on the
-/// size of the region they cover.
+/// An upper bound on the particles the case creates and on the size of the region they cover.
 bool small_enough(const boomsph::Case& c) {
   const double dx = c.dx;
   double n = 0, work = 0;
@@ -110,9 +111,15 @@ bool small_enough(const boomsph::Case& c) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  omp_set_num_threads(1);
-  return 0;
+/// The regions and polygons a case fills with particles, filled as the set-up fills them.
+void fill_all(const boomsph::Case& c) {
+  std::vector<boomsph::Vec2> pts;
+  for (const auto& r : c.fluids) boomsph::fill_region(r, c.dx, pts);
+  for (const auto& r : c.slicks) boomsph::fill_region(r, c.dx, pts);
+  for (const auto& w : c.walls)
+    if (w.type == boomsph::WallDef::Type::Polygon) boomsph::fill_polygon(w.points, c.dx, w.where, pts);
+  if (c.boom.enabled)
+    for (const auto& p : c.boom.shapes) boomsph::fill_polygon(p, c.dx, "boom", pts);
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -120,8 +127,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const boomsph::Case c = boomsph::parse_case(text, "fuzz.toml");
     if (!small_enough(c)) return 0;
-    const boomsph::Simulation sim(c);
-    (void)sim.fluid_count();
+    fill_all(c);
   } catch (const boomsph::CaseError&) {
     // bad input, reported as such: fine
   }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Fuzz the case-file loader and the particle set-up (fuzz/fuzz_case.cpp) with libFuzzer,
+# Fuzz the case-file loader, its checks and the region fill (fuzz/fuzz_case.cpp) with libFuzzer,
 # AddressSanitizer and UndefinedBehaviorSanitizer, built with Debian's clang (packages clang,
-# libclang-rt-14-dev, libomp-14-dev; scripts/ci-extra.sh installs them).
+# libclang-rt-14-dev; scripts/ci-extra.sh installs them).
 #   usage: scripts/fuzz.sh [SECONDS]        (default 60)
 # Seeds: cases/validation/*.toml, fuzz/seeds/*.toml (valid cases that reach every part of the
 # set-up) and tests/bad_cases/*. Exits non-zero on a finding (crash,
@@ -13,22 +13,20 @@ secs=${1:-60}
 case "$secs" in ''|*[!0-9]*) echo "usage: $0 [SECONDS]" >&2; exit 2 ;; esac
 
 CXX=${CXX:-clang++}
-command -v "$CXX" > /dev/null || { echo "fuzz.sh: $CXX not found (apt-get install clang libclang-rt-14-dev libomp-14-dev)" >&2; exit 2; }
+command -v "$CXX" > /dev/null || { echo "fuzz.sh: $CXX not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
 out=build/fuzz-libfuzzer
 mkdir -p "$out/obj" "$out/corpus" "$out/artifacts"
 
 # shellcheck disable=SC2207
 pkg=($(pkg-config --cflags tomlplusplus))
-# HWY_COMPILE_ONLY_STATIC: the pair passes for the baseline instruction set only (instrumented for
-# every set they take the compiler a quarter of an hour)
-flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fopenmp -Isrc "${pkg[@]}"
-       -DBOOMSPH_VERSION="\"fuzz\"" -DBOOMSPH_SOURCE_DIR="\"$PWD\"" -DHWY_COMPILE_ONLY_STATIC=1
+flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -Isrc "${pkg[@]}"
        -fsanitize=address,undefined -fno-sanitize-recover=all)
-libs=(-ltomlplusplus -lfmt -lhwy)
+libs=(-ltomlplusplus -lfmt)
 
-# Objects of the layers the loader and the set-up need (src/core, src/flume, src/io), instrumented
-# for coverage but without libFuzzer's main; rebuilt when the source or any header is newer than
-# the object, or the flags changed.
+# The sources loading and checking a case needs, and not the solver's passes: the case loader, the
+# file reading, the geometry of the fill and the kernel's names. Instrumented for coverage but without libFuzzer's
+# main; rebuilt when the source or any header is newer than the object, or the flags changed.
+sources=(src/io/case_*.cpp src/io/files.cpp src/flume/geometry.cpp src/core/kernel.cpp)
 newest_header=$(ls -t src/core/*.hpp src/flume/*.hpp src/io/*.hpp | head -n 1)
 stamp="$out/obj/flags"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$CXX ${flags[*]}" ]; then
@@ -37,7 +35,7 @@ if [ "$(cat "$stamp" 2>/dev/null)" != "$CXX ${flags[*]}" ]; then
 fi
 objs=()
 todo=()
-for src in src/core/*.cpp src/flume/*.cpp src/io/*.cpp; do
+for src in "${sources[@]}"; do
   obj="$out/obj/$(basename "$(dirname "$src")")_$(basename "${src%.cpp}").o"
   objs+=("$obj")
   if [ ! -f "$obj" ] || [ "$src" -nt "$obj" ] || [ "$newest_header" -nt "$obj" ]; then

@@ -93,8 +93,9 @@ TEST(CurrentFlume, IsPeriodicWithABottomAndNoEndWalls) {
 // the integral term takes a second or two to supply).
 // Fails since the physical boom (a lighter boom that heaves more in this 0.6 m deep flume at
 // dx = 0.1): the speed strays from the target by 2.04% at worst in the last second, against the
-// 2% of docs/model.md §3.10 (its mean over that second is 0.7% low). Left out of CI.
-TEST(CurrentFlume, DISABLED_ReachesItsTargetMeanSpeed) {
+// 2% of docs/model.md §3.10 (its mean over that second is 0.7% low). A known failure: CI runs it expecting it to fail
+// (CMakeLists.txt, KNOWN_FAILURES).
+TEST(CurrentFlume, ReachesItsTargetMeanSpeed) {
   Simulation sim(tiny());
   while (sim.time() < 0.25) sim.step();
   EXPECT_NEAR(sim.current()->target(sim.time()), 0.3 * sim.time() / 0.5, 1e-12);

@@ -226,17 +226,17 @@ void check_absorber(double T, double t0, const std::string& name) {
 }
 
 TEST(Validation, AbsorberReflectionPeriod2s) { check_absorber(2.0, 16.0, "absorber-2"); }
-// DISABLED to keep CI under 20 minutes (200 s of CPU); it passes (docs/validation.md). Run it
-// with --gtest_also_run_disabled_tests --gtest_filter='*AbsorberReflectionPeriod2p5s'.
-TEST(Validation, DISABLED_AbsorberReflectionPeriod2p5s) { check_absorber(2.5, 12.5, "absorber-2.5"); }
+// Labelled long (200 s of CPU), so not in CI; it passes (docs/validation.md). `ctest --preset
+// long` runs it.
+TEST(Validation, AbsorberReflectionPeriod2p5s) { check_absorber(2.5, 12.5, "absorber-2.5"); }
 
 // The paper's uniform layer, d = 0.05 m and n_w = 0.5 over the last 2 m, in a 12 m flume
 // (absorber at [10, 12]) so that the reflected wave is established at the gauges by t = 10 s,
 // before the wave it sends back from the flap returns (about 14.5 s at 4 m).
-// DISABLED: the layer reflects Kr = 0.3-0.47 at T = 2 s and 0.28-0.41 at 2.5 s
+// A known failure (CI runs it expecting it to fail): the layer reflects Kr = 0.3-0.47 at T = 2 s and 0.28-0.41 at 2.5 s
 // (docs/validation.md): its drag, 0.5 + 121 |u| 1/s, is ten times the wave frequency, so the
-// layer's face acts much like a wall. Run it with --gtest_also_run_disabled_tests.
-TEST(Validation, DISABLED_AbsorberReflectionPaperLayer) {
+// layer's face acts much like a wall.
+TEST(Validation, AbsorberReflectionPaperLayer) {
   const WaveResult r = wavemaker_run(2.0, 10.0, 2, {"flume.length=12.0", "absorber.x0=10.0", "absorber.x1=12.0"},
                                      "absorber");
   EXPECT_LT(r.Kr, 0.10) << "separation (least squares over gauges 4-8 m)";

@@ -253,8 +253,8 @@ TEST(Validation, BoomAtRestFloatsAtItsWaterline) { check_boom_at_rest(0.05); }
 TEST(Validation, BoomAtRestFloatsAtItsWaterlineFiner) { check_boom_at_rest(0.025); }
 // Fails: at the paper's spacing, where dx divides neither the float nor the water's depth, the
 // boom rests 0.3 dx (14 mm) below its waterline; 0.25 dx at dx = 0.035 (docs/validation.md,
-// "Boom at rest"). Left out of CI.
-TEST(Validation, DISABLED_BoomAtRestFloatsAtItsWaterlineAtThePapersSpacing) { check_boom_at_rest(0.047); }
+// "Boom at rest"). A known failure: CI runs it expecting it to fail (CMakeLists.txt).
+TEST(Validation, BoomAtRestFloatsAtItsWaterlineAtThePapersSpacing) { check_boom_at_rest(0.047); }
 }  // namespace
 
 namespace {
@@ -347,9 +347,9 @@ TEST(Validation, BoomHeavePeriod) {
 }
 
 // The damping ratio at the two resolutions within 20% of each other. Fails: 0.235 at dx = 0.05
-// and 0.177 at 0.035 (0.40 at 0.047, 0.14 at 0.025: docs/validation.md, "Boom in heave"); left
-// out of CI.
-TEST(Validation, DISABLED_BoomHeaveDampingConverges) {
+// and 0.177 at 0.035 (0.40 at 0.047, 0.14 at 0.025: docs/validation.md, "Boom in heave"); a
+// known failure: CI runs it expecting it to fail (CMakeLists.txt).
+TEST(Validation, BoomHeaveDampingConverges) {
   const HeaveFit a = run_heave(0.05), b = run_heave(0.035);
   EXPECT_NEAR(a.zeta / b.zeta, 1.0, 0.20) << a.zeta << " at dx = 0.05, " << b.zeta << " at 0.035";
 }
@@ -362,7 +362,7 @@ namespace {
 // dx = 0.094, 0.0705 and 0.047. The drag must converge: its change from 0.0705 to 0.047 under
 // 10% and smaller than from 0.094 to 0.0705. Fy - W is a small difference of large forces; its
 // changes are measured against the weight W (the same two conditions). About 9 minutes on two
-// cores for each angle, so left out of CI.
+// cores for each angle, so labelled long: not in CI; `ctest --preset long` runs them.
 struct TowForces {
   double fx = 0, fy_less_w = 0;
 };
@@ -405,7 +405,7 @@ void check_tow(double angle) {
   EXPECT_LT(dfy2, dfy1) << say;
 }
 
-TEST(Validation, DISABLED_TowedBoomForcesConvergeVertical) { check_tow(0.0); }
-TEST(Validation, DISABLED_TowedBoomForcesConvergeForwardRaked) { check_tow(-30.0); }
-TEST(Validation, DISABLED_TowedBoomForcesConvergeTrailing) { check_tow(30.0); }
+TEST(Validation, TowedBoomForcesConvergeVertical) { check_tow(0.0); }
+TEST(Validation, TowedBoomForcesConvergeForwardRaked) { check_tow(-30.0); }
+TEST(Validation, TowedBoomForcesConvergeTrailing) { check_tow(30.0); }
 }  // namespace
