@@ -82,6 +82,7 @@ if(BOOMSPH_MPI)
 endif()
 
 enable_testing()
+include(tests/docs.cmake)
 find_package(GTest REQUIRED)
 # The core's own tests link the core alone: it builds and is tested without any I/O library.
 file(GLOB BOOMSPH_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/core/test_*.cpp)
