@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Check that every backticked name in README.md and docs/*.md exists.
+"""Check that every backticked name in README.md and docs/*.md exists (and every boomsph command
+line in their code blocks).
 
     /usr/bin/python3 scripts/check_doc_names.py BOOMSPH [--root DIR] [--docs DIR]
     /usr/bin/python3 scripts/check_doc_names.py --self-test BOOMSPH [--root DIR]
@@ -23,19 +24,26 @@ each form has one rule (the rules, in the order they are tried, are in classify(
              `core/x.hpp` is looked up under src/, `paper/` under cases/, a bare file name
              anywhere in the tree). Otherwise it is a file a run writes: strip a leading run
              folder (DIR/, RUN_DIR/), split on '/', on placeholders (NNNNN, NAME, key_value, *)
-             and on numbers; every piece must occur inside a string literal of src/ or app/
-             (or be a case key, for sweep folders such as boom.speed_0.55).
+             and on numbers; every piece must occur inside a string literal of src/, app/ or
+             scripts/*.py (the plots) (or be a case key, for sweep folders: boom.speed_0.55).
+             Under a folder of the tree (src/, cases/, docs/...) a path must exist.
              `build/release/X`: X is a CMake target (add_executable/add_library).
   code names `name()`, `ns::name(args)`, snake_case, CamelCase, `Suite.Test`, plain words:
              each identifier occurs as a whole word in src/, app/, tests/, bench/, fuzz/ or a
              CMake file (so written JSON/CSV keys such as `oil_escaped` count: they are in the
-             code as literals).
+             code as literals). `Vec<D>`: the template's name. `#RRGGBB`: the colour is in
+             the code (hex or an {R, G, B} triple). `%.6g`: the format is in a literal (or its
+             fmt spelling {:.6g}).
   not names  (never reported) program output quoted in the docs (`boomsph: ...`), formulas
              and phrases (spans with spaces that are no command or assignment, or with
-             non-ASCII letters), numbers, TOML/JSON literals (true, false, nan, inf, null),
-             ALL-CAPS placeholders (DIR, CASE, T), the notations in NOTATIONS and the outside
+             non-ASCII letters or a '|'), numbers, TOML/JSON literals (true, false, nan, inf, null),
+             ALL-CAPS placeholders (DIR, CASE, T), single-dash flags of other tools
+             (-march=...), the notations in NOTATIONS and the outside
              tools in EXTERNAL (their own names are not ours to check; a tree path among their
              arguments still is).
+In code blocks (fenced, or indented by four spaces) only command lines are checked: each
+`boomsph ...` (also as ./build/release/boomsph, after &&, under mpirun or perf) by the command
+rule, an outside tool's tree-path arguments (bash scripts/install-deps.sh) by the path rule.
 A missing name is printed as FILE:LINE: NAME: why, and the exit status is then 1.
 """
 import glob
@@ -66,6 +74,7 @@ LITERAL_WORDS = {"true", "false", "nan", "inf", "null", "[]"}
 EXTENSIONS = ("toml", "md", "cpp", "hpp", "h", "py", "sh", "json", "csv", "png", "vtu", "pvd",
               "html", "bin", "log", "mp4", "txt", "cmake")
 CODE_DIRS = ("src", "app", "tests", "bench", "fuzz")
+CODE_EXT = (".cpp", ".hpp", ".h", ".py", ".sh")
 SKIP_DIRS = {".git", "build", "runs", "__pycache__"}
 
 IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
@@ -98,8 +107,8 @@ class Tree:
         for p in sorted(self.files):
             top = p.split(os.sep)[0]
             is_cmake = p.endswith(".cmake") or os.path.basename(p) == "CMakeLists.txt"
-            if not (top in CODE_DIRS or is_cmake) or p.startswith("fuzz/seeds"):
-                continue
+            if not (is_cmake or (top in CODE_DIRS and p.endswith(CODE_EXT))):
+                continue  # the code only: not the bad-input corpus or the fuzzer's seeds
             try:
                 with open(os.path.join(root, p), encoding="utf-8") as fh:
                     text = fh.read()
@@ -322,7 +331,7 @@ class Checker:
             if "boomsph" in tokens:
                 return self.command(tokens[tokens.index("boomsph"):])
             return [r for tok in tokens[1:] if "/" in tok and not tok.startswith("-")
-                    and tok.split("/")[0] in {"cases", "scripts", "tests", "src", "docs"}
+                    and tok.split("/")[0] in self.t.top_dirs
                     for r in [self.path(tok)] if r]
         if tokens and tokens[0].startswith("build/"):
             r = self.path(tokens[0])
@@ -418,11 +427,22 @@ class Checker:
             lines = fh.read().split("\n")
         fence = False
         open_span, open_line = None, 0
+        block, block_line = "", 0  # a command line of a code block, joined across '\\'
         for no, line in enumerate(lines, 1):
             if line.lstrip().startswith("```"):
                 fence = not fence
                 continue
-            if fence:
+            if fence or (line.startswith("    ") and open_span is None and not line.lstrip().startswith("|")):
+                # a code block (fenced, or indented by four spaces): its command lines are checked
+                # as commands; nothing else in it is (TOML examples and outside tools' lines)
+                if not block:
+                    block_line = no
+                block += " " + line.strip()
+                if block.endswith("\\"):
+                    block = block[:-1]
+                    continue
+                self.report_commands(label, block_line, block)
+                block = ""
                 continue
             text = line
             if open_span is not None:  # a span that began on an earlier line
@@ -439,6 +459,25 @@ class Checker:
                     open_span, open_line = parts[k], no
                 else:
                     self.report(label, no, parts[k])
+
+    def report_commands(self, label, no, text):
+        for part in re.split(r"&&|;", text):
+            try:
+                tokens = shlex.split(part, comments=True)
+            except ValueError:
+                tokens = part.split()
+            tokens = ["boomsph" if re.fullmatch(r"(\./)?build/[\w-]+/boomsph", t) else t for t in tokens]
+            if "boomsph" in tokens:
+                found = self.command(tokens[tokens.index("boomsph"):])
+            elif tokens and tokens[0].startswith(("build/", "./build/")):
+                r = self.path(tokens[0].lstrip("./"))
+                found = [r] if r else []
+            elif tokens and tokens[0] in EXTERNAL:
+                found = self.classify(part)  # an outside tool: its tree-path arguments
+            else:
+                found = []  # not a command (a TOML example, an unlisted tool's line)
+            for name, why in found:
+                self.problems.append((label, no, name, why))
 
     def report(self, label, no, span):
         for name, why in self.classify(span):
