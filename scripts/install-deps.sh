@@ -5,7 +5,14 @@ PKGS=(cmake g++ make libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-
       libgtest-dev libgmock-dev libbenchmark-dev libhwy-dev libcairo2-dev libopenmpi-dev openmpi-bin
       python3-vtk9 python3-numpy python3-matplotlib)
 # --with-browser: also Chromium (report screenshots in the tests) and ffmpeg (MP4 animations)
-if [ "${1:-}" = "--with-browser" ]; then PKGS+=(chromium ffmpeg); fi
+# --with-fuzzer: also clang and its libFuzzer runtime (scripts/fuzz.sh)
+for arg in "$@"; do
+  case "$arg" in
+    --with-browser) PKGS+=(chromium ffmpeg) ;;
+    --with-fuzzer) PKGS+=(clang libclang-rt-14-dev) ;;
+    *) echo "install-deps.sh: unknown option $arg (--with-browser, --with-fuzzer)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -18,25 +18,20 @@
 #include "core/passes.hpp"
 #include "io/case_file.hpp"
 
+#include "test_util.hpp"
+
 using namespace boomsph;
 
 namespace {
 
 // A short flume with a flap, an inlet, an absorber and a boom; `extra`: overrides.
 Case small_flume(const std::vector<std::string>& extra = {}) {
-  return parse_case(R"toml(
+  return parse_case(std::string(R"toml(
 [case]
 name = "small-flume"
 [resolution]
 dx = 0.05
-[[phases]]
-name = "water"
-rho0 = 1000.0
-nu = 1.0e-6
-[[phases]]
-name = "oil"
-rho0 = 850.0
-nu = 3.32e-6
+)toml") + tu::kWaterAndLightOil + R"toml(
 [time]
 end = 1.0
 [flume]

@@ -24,18 +24,7 @@ using namespace boomsph;
 
 namespace {
 
-struct TempDir {
-  std::string path;
-  explicit TempDir(const std::string& tag) {
-    std::string t = (fs::temp_directory_path() / ("boomsph-" + tag + "-XXXXXX")).string();
-    if (!::mkdtemp(t.data())) ADD_FAILURE() << "mkdtemp failed";
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using tu::TempDir;
 
 using tu::put;
 using tu::slurp;

@@ -1,6 +1,8 @@
 #pragma once
 // Small helpers shared by the test files: paths in the source tree, scratch folders, whole-file
-// reads and writes.
+// reads and writes, and the pieces of case text that several tests build their cases from.
+#include <gtest/gtest.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -20,6 +22,75 @@ inline std::string scratch(const std::string& prefix, const std::string& name) {
   std::filesystem::remove_all(d);
   return d.string();
 }
+
+/// A fresh folder (mkdtemp) under the temporary folder, removed with everything in it at the end
+/// of the scope.
+struct TempDir {
+  std::string path;
+  explicit TempDir(const std::string& tag) {
+    std::string t = (std::filesystem::temp_directory_path() / ("boomsph-" + tag + "-XXXXXX")).string();
+    if (!::mkdtemp(t.data())) ADD_FAILURE() << "mkdtemp failed";
+    path = t;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
+
+/// The [[phases]] of most test cases: water (the carrier) and the paper's light oil.
+inline const std::string kWaterAndLightOil = R"toml(
+[[phases]]
+name = "water"
+rho0 = 1000.0
+nu = 1.0e-6
+[[phases]]
+name = "oil"
+rho0 = 850.0
+nu = 3.32e-6
+)toml";
+
+/// A 6-m periodic current flume 0.6 m deep at dx = 0.1 (3 s, outputs every 0.1 s, no pictures):
+/// a 0.3 m/s current reached over 0.5 s, the sink at x = 4.5 m, a short boom held at x = 2 m and
+/// a slick against it.
+inline const std::string kTinyCurrentFlume = R"toml(
+[resolution]
+dx = 0.1
+)toml" + kWaterAndLightOil + R"toml(
+[time]
+end = 3.0
+output_interval = 0.1
+[output]
+pictures = []
+[flume]
+length = 6.0
+depth = 0.6
+wall_height = 1.0
+[current]
+speed = 0.3
+ramp = 0.5
+sink_x = 4.5
+[[slick]]
+phase = "oil"
+min = [1.0, 0.5]
+max = [1.85, 0.62]
+[boom]
+x0 = 2.0
+speed = 0.0
+float_width = 0.3
+float_height = 0.2
+skirt_length = 0.2
+)toml";
+
+/// A second slick for kTinyCurrentFlume, behind the boom, that the current carries to the sink.
+inline const std::string kSlickBehindTheBoom = R"toml(
+[[slick]]
+phase = "oil"
+min = [3.6, 0.5]
+max = [4.2, 0.62]
+)toml";
 
 /// The whole file (empty if it cannot be read).
 inline std::string slurp(const std::string& p) {

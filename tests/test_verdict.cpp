@@ -24,33 +24,15 @@ using namespace boomsph;
 
 namespace {
 
-struct TempDir {
-  std::string path;
-  explicit TempDir(const std::string& tag) {
-    std::string t = (fs::temp_directory_path() / ("boomsph-" + tag + "-XXXXXX")).string();
-    if (!::mkdtemp(t.data())) ADD_FAILURE() << "mkdtemp failed";
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using tu::TempDir;
 
 // A towed boom (x0 = 2 m toward boom.x_end = 0.5 m) and a slick; failure.threshold 4%.
-const char* kCase = R"toml(
+const std::string kCase = R"toml(
 [case]
 name = "verdict"
 [resolution]
 dx = 0.05
-[[phases]]
-name = "water"
-rho0 = 1000.0
-nu = 1.0e-6
-[[phases]]
-name = "oil"
-rho0 = 850.0
-nu = 3.32e-6
+)toml" + tu::kWaterAndLightOil + R"toml(
 [time]
 end = 6.0
 [flume]

@@ -16,49 +16,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A 6-m periodic flume 0.6 m deep at dx = 0.1 with a short boom held at x = 2 m, a slick against
-// it and (kBehind) a second slick behind it that the current carries to the sink at x = 4.5 m.
-const std::string kFront = R"toml(
-[resolution]
-dx = 0.1
-[[phases]]
-name = "water"
-rho0 = 1000.0
-nu = 1.0e-6
-[[phases]]
-name = "oil"
-rho0 = 850.0
-nu = 3.32e-6
-[time]
-end = 3.0
-output_interval = 0.1
-[output]
-pictures = []
-[flume]
-length = 6.0
-depth = 0.6
-wall_height = 1.0
-[current]
-speed = 0.3
-ramp = 0.5
-sink_x = 4.5
-[[slick]]
-phase = "oil"
-min = [1.0, 0.5]
-max = [1.85, 0.62]
-[boom]
-x0 = 2.0
-speed = 0.0
-float_width = 0.3
-float_height = 0.2
-skirt_length = 0.2
-)toml";
-const std::string kBehind = R"toml(
-[[slick]]
-phase = "oil"
-min = [3.6, 0.5]
-max = [4.2, 0.62]
-)toml";
+// The tiny current flume (tests/test_util.hpp) and (kBehind) a second slick behind the boom that
+// the current carries to the sink at x = 4.5 m.
+const std::string& kFront = tu::kTinyCurrentFlume;
+const std::string& kBehind = tu::kSlickBehindTheBoom;
 
 std::string write_case(const std::string& name, const std::string& text) {
   const std::string p = vt::temp_dir(name) + ".toml";

@@ -219,9 +219,10 @@ HWY_INLINE VecT<D> gather(const T* p, const Geo<D>& g) {
   return hn::GatherIndex(D(), p, g.vi);
 }
 
-// Add the lanes within the support of vals[j] to arr[j][idx[lane]], lane by lane, in lane order.
-template <class D, std::size_t K>
-HWY_INLINE void scatter_add(const Geo<D>& g, const std::uint32_t* idx, double* const (&arr)[K], const VecT<D> (&vals)[K]) {
+// Call f(lane, tmp) for each lane within the support, in lane order, with the K values stored
+// as tmp[j][lane]: the lane walk of the two scatters below.
+template <class D, std::size_t K, class F>
+HWY_INLINE void for_each_lane_in_support(const Geo<D>& g, const VecT<D> (&vals)[K], F&& f) {
   using T = hn::TFromD<D>;
   const D d;
   alignas(64) T tmp[K][kMaxLanes];
@@ -233,28 +234,26 @@ HWY_INLINE void scatter_add(const Geo<D>& g, const std::uint32_t* idx, double* c
   while (bits) {
     const unsigned lane = static_cast<unsigned>(__builtin_ctzll(bits));
     bits &= bits - 1;
+    f(lane, tmp);
+  }
+}
+
+// Add the lanes within the support of vals[j] to arr[j][idx[lane]], lane by lane, in lane order.
+template <class D, std::size_t K>
+HWY_INLINE void scatter_add(const Geo<D>& g, const std::uint32_t* idx, double* const (&arr)[K], const VecT<D> (&vals)[K]) {
+  for_each_lane_in_support(g, vals, [&](unsigned lane, const auto& tmp) {
     const std::uint32_t b = idx[lane];
     for (std::size_t j = 0; j < K; ++j) arr[j][b] += static_cast<double>(tmp[j][lane]);
-  }
+  });
 }
 
 // The same into records of K sums a particle: rec[idx[lane] K + j] += vals[j][lane].
 template <class D, std::size_t K>
 HWY_INLINE void scatter_add_records(const Geo<D>& g, const std::uint32_t* idx, double* rec, const VecT<D> (&vals)[K]) {
-  using T = hn::TFromD<D>;
-  const D d;
-  alignas(64) T tmp[K][kMaxLanes];
-  for (std::size_t j = 0; j < K; ++j) hn::Store(vals[j], d, tmp[j]);
-  alignas(8) uint8_t bytes[8] = {};
-  hn::StoreMaskBits(d, g.in, bytes);
-  std::uint64_t bits = 0;
-  for (std::size_t i = 0; i < (hn::Lanes(d) + 7) / 8; ++i) bits |= static_cast<std::uint64_t>(bytes[i]) << (8 * i);
-  while (bits) {
-    const unsigned lane = static_cast<unsigned>(__builtin_ctzll(bits));
-    bits &= bits - 1;
+  for_each_lane_in_support(g, vals, [&](unsigned lane, const auto& tmp) {
     double* r = rec + static_cast<std::size_t>(idx[lane]) * K;
     for (std::size_t j = 0; j < K; ++j) r[j] += static_cast<double>(tmp[j][lane]);
-  }
+  });
 }
 
 // the sum of a vector's lanes, in double, in a fixed order
