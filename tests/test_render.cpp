@@ -5,18 +5,24 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "io/output.hpp"
+#include "post/png.hpp"
+#include "post/process.hpp"
 #include "post/render.hpp"
 
 #include "test_util.hpp"
@@ -91,14 +97,15 @@ struct Scene {
 struct Image {
   int w = 0, h = 0;
   std::map<std::uint32_t, long> counts;  // 0xRRGGBB -> pixels
+  std::vector<std::uint32_t> pixels;     // 0xRRGGBB, row by row
+  std::uint32_t at(int i, int j) const { return pixels.at(static_cast<std::size_t>(j) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)); }
 };
 
-Image load_png(const std::string& path) {
+Image image_of(cairo_surface_t* s, const std::string& what) {
   Image im;
-  cairo_surface_t* s = cairo_image_surface_create_from_png(path.c_str());
   if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(s);
-    ADD_FAILURE() << path << ": not a readable PNG";
+    ADD_FAILURE() << what << ": not a readable PNG";
     return im;
   }
   im.w = cairo_image_surface_get_width(s);
@@ -107,10 +114,31 @@ Image load_png(const std::string& path) {
   const int stride = cairo_image_surface_get_stride(s);
   for (int j = 0; j < im.h; ++j) {
     const auto* row = reinterpret_cast<const std::uint32_t*>(d + static_cast<std::size_t>(j) * stride);
-    for (int i = 0; i < im.w; ++i) ++im.counts[row[i] & 0xFFFFFF];
+    for (int i = 0; i < im.w; ++i) {
+      ++im.counts[row[i] & 0xFFFFFF];
+      im.pixels.push_back(row[i] & 0xFFFFFF);
+    }
   }
   cairo_surface_destroy(s);
   return im;
+}
+
+Image load_png(const std::string& path) { return image_of(cairo_image_surface_create_from_png(path.c_str()), path); }
+
+// a PNG file's bytes decoded
+Image decode_png(const std::string& data) {
+  struct Reader {
+    const std::string* s;
+    std::size_t pos = 0;
+  } r{&data};
+  auto read = [](void* closure, unsigned char* out, unsigned int length) -> cairo_status_t {
+    auto* rd = static_cast<Reader*>(closure);
+    if (rd->pos + length > rd->s->size()) return CAIRO_STATUS_READ_ERROR;
+    std::copy_n(rd->s->data() + rd->pos, length, reinterpret_cast<char*>(out));
+    rd->pos += length;
+    return CAIRO_STATUS_SUCCESS;
+  };
+  return image_of(cairo_image_surface_create_from_png_stream(read, &r), "PNG data");
 }
 
 std::uint32_t key(Rgb c) { return (std::uint32_t{c.r} << 16) | (std::uint32_t{c.g} << 8) | c.b; }
@@ -244,18 +272,36 @@ TEST(Render, AspectRatioIsKept) {
   EXPECT_EQ(picture_size(moving.input(), opt), picture_size(in, opt));
 }
 
-TEST(Render, EmptyAndDegenerateInputsDoNotThrow) {
+// Empty and degenerate inputs still give a whole picture: a PNG of the size picture_size says,
+// the one particle drawn where it is (in the middle of its auto view), a NaN particle not at all.
+TEST(Render, EmptyAndDegenerateInputsGiveAWholePicture) {
   PictureInput in;
   PictureOptions opt;
-  EXPECT_NO_THROW(render_png_data(in, opt));
+  const std::string empty = render_png_data(in, opt);
+  ASSERT_GT(empty.size(), 8u);
+  EXPECT_EQ(empty.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  const Image e = decode_png(empty);
+  EXPECT_EQ(std::make_pair(e.w, e.h), picture_size(in, opt));
+  EXPECT_EQ(e.counts.count(key(phase_colour({"water"}, 0))), 0u);  // nothing drawn in the plot
+  EXPECT_GT(e.counts.at(0xFFFFFF), e.w * e.h / 2);                 // a white picture with a frame and text
   std::vector<double> x{1.0}, y{1.0}, v{0.0};
   std::vector<std::int16_t> ph{0};
   std::vector<std::uint8_t> k{0};
   in.x = &x, in.y = &y, in.vx = &v, in.vy = &v, in.phase = &ph, in.kind = &k;
   in.phase_names = {"water"};
-  EXPECT_NO_THROW(render_png_data(in, opt));
+  const Image one = decode_png(render_png_data(in, opt));
+  EXPECT_EQ(std::make_pair(one.w, one.h), picture_size(in, opt));
+  // the auto view is the particle +- dx, so its disc (radius 0.71 dx) fills the plot's middle,
+  // about the picture's middle too (the y labels shift the plot right by 1.6 font sizes)
+  EXPECT_EQ(one.at(one.w / 2, one.h / 2), key(phase_colour(in.phase_names, 0)));
+  EXPECT_GT(one.counts.at(key(phase_colour(in.phase_names, 0))), one.w * one.h / 10);
   x[0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NO_THROW(render_png_data(in, opt));
+  const Image nan = decode_png(render_png_data(in, opt));
+  EXPECT_EQ(std::make_pair(nan.w, nan.h), picture_size(in, opt));
+  // no disc: the water colour is only the legend's swatch, a font size square (20 px at 1600 px wide)
+  const auto swatch = nan.counts.find(key(phase_colour(in.phase_names, 0)));
+  ASSERT_NE(swatch, nan.counts.end());
+  EXPECT_LE(swatch->second, 20 * 20);
 }
 
 TEST(Render, ZoomWindowShowsOnlyItsPart) {

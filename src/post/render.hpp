@@ -1,11 +1,13 @@
 #pragma once
-// Pictures of a run (PNG through Cairo), drawn by the program itself.
+// Pictures of a run (PNG through Cairo), drawn by the program itself: one picture (render.cpp),
+// the run's pictures and its end (run_pictures.cpp: animation.cpp, plots.cpp, report.cpp).
 #include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
+// for the callers that assemble or check animations and start programs (tests, tools)
 #include "post/png.hpp"
 #include "post/process.hpp"
 
