@@ -17,6 +17,7 @@
 #include "core/errors.hpp"
 #include "io/json_file.hpp"
 #include "io/output.hpp"
+#include "post/bisect.hpp"
 #include "post/sweep.hpp"
 #include "tools.hpp"
 #include "pool.hpp"
@@ -473,112 +474,89 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
       return RunEstimate{};
     }
   };
+  // the runs' estimates and the pool's (finished runs are kept, stopped ones resumed)
+  struct Plan {
+    std::vector<RunEstimate> est;
+    PoolEstimate pool;
+  };
+  double speed = 0;
+  auto plan_of = [&](const std::vector<PoolJob>& jobs) {
+    Plan pl;
+    std::vector<bool> kept;
+    std::vector<double> until;
+    for (const auto& j : jobs) {
+      pl.est.push_back(estimate_of(j));
+      const JobState js = job_state(j, o.force);
+      kept.push_back(js == JobState::Finished || js == JobState::Unstable);
+      until.push_back(js == JobState::Stopped ? run_simulated_time(j.dir) : 0.0);
+    }
+    pl.pool = estimate_pool(pl.est, kept, until, slots, threads, speed);
+    return pl;
+  };
   // how long it will take: the first round (--lo and --hi), then rounds of `slots` runs near the
   // middle of the bracket, each shrinking it (slots + 1) times, at the speed of a few steps there
-  int rounds_left = 0;
-  for (double w = o.hi - o.lo; w > o.tol * (1 + 1e-9); w /= slots + 1) ++rounds_left;
+  const int rounds = bisection_rounds(o.lo, o.hi, o.tol, slots);
   const double mid = 0.5 * (o.lo + o.hi);
-  double speed = 0, mid_wall = 0;
+  double mid_wall = 0;
   {
     const PoolJob jm = job_of(mid);
     try {
       speed = measure_speed(load_case(o.case_path, jm.sets), threads);
     } catch (const std::exception&) {
     }
-    std::vector<RunEstimate> est;
-    std::vector<bool> kept;
-    std::vector<double> until;
-    for (double v : {o.lo, o.hi}) {
-      const PoolJob j = job_of(v);
-      est.push_back(estimate_of(j));
-      const JobState js = job_state(j, o.force);
-      kept.push_back(js == JobState::Finished || js == JobState::Unstable);
-      until.push_back(js == JobState::Stopped ? run_simulated_time(j.dir) : 0.0);
-    }
-    const PoolEstimate first = estimate_pool(est, kept, until, slots, threads, speed);
+    const PoolEstimate first = plan_of({job_of(o.lo), job_of(o.hi)}).pool;
     const PoolEstimate round = estimate_pool(std::vector<RunEstimate>(static_cast<std::size_t>(slots), estimate_of(jm)),
                                              std::vector<bool>(static_cast<std::size_t>(slots), false),
                                              std::vector<double>(static_cast<std::size_t>(slots), 0.0), slots, threads, speed);
     mid_wall = round.total;
     fmt::print("boomsph critical: it will take about {} (an estimate: --lo and --hi, {}: {}; then about {} round(s) of "
                "{} run(s) near {} = {}, {} a round)\n",
-               duration_words(first.total + rounds_left * mid_wall), duration_words(first.total), first.detail,
-               rounds_left, slots, o.param, sweep_value_text(mid), duration_words(mid_wall));
+               duration_words(first.total + rounds * mid_wall), duration_words(first.total), first.detail, rounds, slots,
+               o.param, sweep_value_text(mid), duration_words(mid_wall));
   }
-  auto evaluate = [&](const std::vector<double>& values) {
+  // one round: the values not run yet, `slots` at a time; their verdicts
+  Bisection bis(o.lo, o.hi, o.tol, slots);
+  auto evaluate = [&](const std::vector<double>& vals) {
     std::vector<PoolJob> jobs;
-    std::vector<double> vals;
-    for (double v : values) {
-      const std::string t = sweep_value_text(v);
-      if (done.count(t)) continue;
-      jobs.push_back(job_of(v));
-      vals.push_back(std::stod(t));
-    }
-    std::vector<RunEstimate> est;
-    std::vector<bool> kept;
-    std::vector<double> until;
-    for (const auto& j : jobs) {
-      est.push_back(estimate_of(j));
-      const JobState js = job_state(j, o.force);
-      kept.push_back(js == JobState::Finished || js == JobState::Unstable);
-      until.push_back(js == JobState::Stopped ? run_simulated_time(j.dir) : 0.0);
-    }
-    const PoolEstimate pe = estimate_pool(est, kept, until, slots, threads, speed);
+    for (double v : vals) jobs.push_back(job_of(v));
+    const Plan pl = plan_of(jobs);
     std::vector<Progress::Job> pj;
-    for (std::size_t i = 0; i < jobs.size(); ++i) pj.push_back({jobs[i].name, jobs[i].dir, est[i].simulated, pe.walls[i]});
+    for (std::size_t i = 0; i < jobs.size(); ++i) pj.push_back({jobs[i].name, jobs[i].dir, pl.est[i].simulated, pl.pool.walls[i]});
     Progress progress("boomsph critical", pj, slots);
-    progress.set_after(std::max(0, rounds_left) * mid_wall);
+    progress.set_after(std::max(0, rounds - bis.narrowed()) * mid_wall);
     const std::vector<int> rcs = run_all(jobs, slots, threads, o.force, &progress);
+    std::vector<int> verdicts;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       RunOutcome r = read_run_outcome(jobs[i].dir, rcs[i], base.failure.threshold);
       r.values = {sweep_value_text(vals[i])};
       fmt::print("    {} = {}: {}\n", o.param, r.values[0], r.verdict_words());
       done[r.values[0]] = {vals[i], r};
+      verdicts.push_back(r.sign());
     }
+    return verdicts;
   };
-  auto verdict = [&](double v) { return done.at(sweep_value_text(v)).second.sign(); };
-  double lo = std::stod(sweep_value_text(o.lo)), hi = std::stod(sweep_value_text(o.hi));
-  std::string note;
-  bool converged = false, monotone = true;
-  evaluate({lo, hi});
-  if (verdict(lo) != 0 || verdict(hi) != 1) {
-    auto words = [&](double v) { return done.at(sweep_value_text(v)).second.verdict_words(); };
-    note = fmt::format("no bracket: at {} = {}: {}; at {} = {}: {} (need contained at --lo and failed at --hi)", o.param,
-                       sweep_value_text(lo), words(lo), o.param, sweep_value_text(hi), words(hi));
-  } else {
-    while (hi - lo > o.tol * (1 + 1e-9) && !pool_stop_signal()) {
-      // `slots` points spaced evenly inside the bracket (plain bisection for one job)
-      std::vector<double> pts;
-      for (int k = 1; k <= slots; ++k) pts.push_back(std::stod(sweep_value_text(lo + (hi - lo) * k / (slots + 1))));
-      evaluate(pts);
-      double new_hi = hi;
-      bool undecided = false;
-      for (double p : pts) {
-        const int v = verdict(p);
-        if (v < 0 && !undecided) {
-          undecided = true;
-          const RunOutcome& r = done.at(sweep_value_text(p)).second;
-          note = fmt::format("{} = {}: {} (status {}, exit {}): stopped; the bracket is the last one found", o.param,
-                             sweep_value_text(p), r.verdict_words(), r.status, r.exit_status);
-        }
-        if (v == 1) {
-          new_hi = p;
-          break;
-        }
-      }
-      if (undecided) break;
-      double new_lo = lo;
-      for (double p : pts)
-        if (p < new_hi && verdict(p) == 0) new_lo = std::max(new_lo, p);
-      for (double p : pts)
-        if (p > new_hi && verdict(p) == 0) monotone = false;
-      if (new_hi == hi && new_lo == lo) break;  // cannot happen with a decided verdict everywhere
-      lo = new_lo, hi = new_hi;
-      fmt::print("  bracket [{}, {}]\n", sweep_value_text(lo), sweep_value_text(hi));
-      --rounds_left;
+  auto outcome = [&](double v) -> const RunOutcome& { return done.at(sweep_value_text(v)).second; };
+  while (!bis.finished()) {
+    if (!bis.history().empty() && pool_stop_signal()) {
+      bis.stop();
+      break;
     }
-    converged = note.empty() && hi - lo <= o.tol * (1 + 1e-9);
+    const int narrowed = bis.narrowed();
+    bis.record(evaluate(bis.needed()));
+    if (bis.narrowed() > narrowed) fmt::print("  bracket [{}, {}]\n", sweep_value_text(bis.lo()), sweep_value_text(bis.hi()));
   }
+  const double lo = bis.lo(), hi = bis.hi();
+  std::string note;
+  if (!bis.bracketed()) {
+    note = fmt::format("no bracket: at {} = {}: {}; at {} = {}: {} (need contained at --lo and failed at --hi)", o.param,
+                       sweep_value_text(lo), outcome(lo).verdict_words(), o.param, sweep_value_text(hi),
+                       outcome(hi).verdict_words());
+  } else if (const auto p = bis.undecided()) {
+    const RunOutcome& r = outcome(*p);
+    note = fmt::format("{} = {}: {} (status {}, exit {}): stopped; the bracket is the last one found", o.param,
+                       sweep_value_text(*p), r.verdict_words(), r.status, r.exit_status);
+  }
+  const bool converged = bis.converged(), monotone = bis.monotone();
   json j;
   j["param"] = o.param;
   j["method"] = "bisection";
