@@ -12,6 +12,8 @@
 #include "io/case_file.hpp"
 #include "core/errors.hpp"
 #include "io/output.hpp"
+#include "post/png.hpp"
+#include "post/process.hpp"
 #include "post/render.hpp"
 #include "post/report.hpp"
 #include "flume/simulation.hpp"

@@ -7,10 +7,6 @@
 #include <utility>
 #include <vector>
 
-// for the callers that assemble or check animations and start programs (tests, tools)
-#include "post/png.hpp"
-#include "post/process.hpp"
-
 namespace boomsph {
 
 class Simulation;
