@@ -104,15 +104,7 @@ long CellGrid::build(Particles& P, std::vector<std::uint32_t>& order) {
     cell_of[i] = static_cast<std::uint32_t>(c);
   }
   if (bad >= 0) return bad;
-  // counting sort (stable)
-  std::fill(cell_start.begin(), cell_start.end(), 0u);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start[cell_of[i] + 1];
-  for (std::size_t c = 0; c < nc; ++c) cell_start[c + 1] += cell_start[c];
-  order.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  counting_sort(cell_of, nc, cell_start, order);
   bool identity = true;
   for (std::size_t i = 0; i < n && identity; ++i) identity = order[i] == i;
   if (!identity) {
@@ -122,6 +114,61 @@ long CellGrid::build(Particles& P, std::vector<std::uint32_t>& order) {
     cell_of.swap(tmp);
   }
   return -1;
+}
+
+void counting_sort(const std::vector<std::uint32_t>& keys, std::size_t ncells, std::vector<std::uint32_t>& start,
+                   std::vector<std::uint32_t>& order) {
+  const std::size_t n = keys.size();
+  start.assign(ncells + 1, 0u);
+  for (std::size_t i = 0; i < n; ++i) ++start[keys[i] + 1];
+  for (std::size_t c = 0; c < ncells; ++c) start[c + 1] += start[c];
+  order.resize(n);
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order[fill[keys[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+PointGrid::PointGrid(const std::vector<double>& x, const std::vector<double>& y, double cell,
+                     const std::vector<std::uint8_t>& use, std::size_t max_cells)
+    : x_(&x), y_(&y), cell_(cell) {
+  if (!(cell > 0)) throw std::invalid_argument("PointGrid: non-positive cell size");
+  std::vector<std::uint32_t> ids;  // the indexed points, by index
+  double xa = 1e300, xb = -1e300, ya = 1e300, yb = -1e300;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (use.empty() || use[i]) {
+      if (!std::isfinite(x[i]) || !std::isfinite(y[i])) throw std::invalid_argument("PointGrid: a point is not finite");
+      ids.push_back(static_cast<std::uint32_t>(i));
+      xa = std::min(xa, x[i]);
+      xb = std::max(xb, x[i]);
+      ya = std::min(ya, y[i]);
+      yb = std::max(yb, y[i]);
+    }
+  if (ids.empty()) {
+    start_.assign(2, 0);
+    return;
+  }
+  auto layout = [&] {
+    x0_ = xa - cell_;
+    y0_ = ya - cell_;
+    nx_ = static_cast<long>((xb - x0_) / cell_) + 2;
+    ny_ = static_cast<long>((yb - y0_) / cell_) + 2;
+  };
+  layout();
+  while (max_cells > 0 && static_cast<double>(nx_) * static_cast<double>(ny_) > static_cast<double>(max_cells)) {
+    cell_ *= 2.0;
+    layout();
+  }
+  if (static_cast<double>(nx_) * static_cast<double>(ny_) > 4.0e9) throw std::invalid_argument("PointGrid: too many cells");
+  ytop_ = yb;
+  std::vector<std::uint32_t> keys(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const std::size_t i = ids[k];
+    const long cx = static_cast<long>((x[i] - x0_) / cell_), cy = static_cast<long>((y[i] - y0_) / cell_);
+    keys[k] = static_cast<std::uint32_t>(cy * nx_ + cx);
+  }
+  std::vector<std::uint32_t> order;
+  counting_sort(keys, static_cast<std::size_t>(nx_ * ny_), start_, order);
+  idx_.resize(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) idx_[k] = ids[order[k]];
 }
 
 }  // namespace boomsph

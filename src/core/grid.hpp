@@ -10,6 +10,9 @@
 // share a particle that either writes, so the pair passes run the strips in three rounds
 // (s mod 3 = 0, 1, 2), the strips of a round in parallel. The result is the same with any number
 // of threads. Strips are also the unit a domain split along the flume would cut at.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -84,5 +87,67 @@ inline void for_each_candidate(const CellGrid& g, std::uint32_t cell, F&& f) {
     for (std::uint32_t j = b; j < e; ++j) f(j);
   }
 }
+
+/// Stable counting sort of `keys` (each < ncells): fills start (size ncells + 1; the entries of
+/// key k are order[start[k]] .. order[start[k+1] - 1]) and order (the indices 0..keys.size()-1,
+/// by key, in index order within a key). CellGrid::build and PointGrid::build use it.
+void counting_sort(const std::vector<std::uint32_t>& keys, std::size_t ncells, std::vector<std::uint32_t>& start,
+                   std::vector<std::uint32_t>& order);
+
+/// Points near a point, for the searches beside the system's grid (the oil account, gauges,
+/// placing particles): some of the points (x[i], y[i]) indexed, without moving them, into square
+/// cells of side `cell()` over their bounding box with a margin of one cell, the cells numbered row
+/// by row (cell = cy * nx + cx). A query visits the rows of its 3x3 block of cells bottom to top,
+/// a row left to right, a cell's points by index: a fixed order, so sums over the points found
+/// are the same bits whatever else changes. x and y must outlive the grid and stay unchanged.
+class PointGrid {
+public:
+  PointGrid() = default;
+  /// Index the points i with use[i] != 0 (every point when use is empty) into cells of side
+  /// `cell` (> 0). With max_cells > 0, the cells grow where the bounding box would need more than
+  /// max_cells of them (sparse points): the queries find the same points, in another order.
+  PointGrid(const std::vector<double>& x, const std::vector<double>& y, double cell,
+            const std::vector<std::uint8_t>& use = {}, std::size_t max_cells = 0);
+
+  bool empty() const { return idx_.empty(); }
+  double cell() const { return cell_; }
+  /// The lower left corner of the cells (one cell below and left of the lowest point) and the
+  /// highest point's y; meaningless when empty.
+  double x0() const { return x0_; }
+  double y0() const { return y0_; }
+  double y_top() const { return ytop_; }
+
+  /// Call f(i) for every indexed point in the 3x3 block of cells around (px, py), in the order
+  /// above: every point within cell() of (px, py) among others; the caller checks the distance.
+  template <class F> void for_each_candidate(double px, double py, F&& f) const {
+    if (idx_.empty() || !std::isfinite(px) || !std::isfinite(py)) return;
+    const double fx = std::floor((px - x0_) / cell_), fy = std::floor((py - y0_) / cell_);
+    // a point beyond the cells (by more than one) has nothing near it
+    if (fx < -1.0 || fy < -1.0 || fx > static_cast<double>(nx_) || fy > static_cast<double>(ny_)) return;
+    const long cx = static_cast<long>(fx), cy = static_cast<long>(fy);
+    for (long yy = std::max(0L, cy - 1); yy <= std::min(ny_ - 1, cy + 1); ++yy)
+      for (long xx = std::max(0L, cx - 1); xx <= std::min(nx_ - 1, cx + 1); ++xx) {
+        const std::size_t c = static_cast<std::size_t>(yy * nx_ + xx);
+        for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) f(idx_[k]);
+      }
+  }
+  /// Call f(i, r2) for every indexed point with r2 = (px - x[i])^2 + (py - y[i])^2 < radius^2,
+  /// in the order above; radius <= cell().
+  template <class F> void for_each_within(double px, double py, double radius, F&& f) const {
+    const double r2max = radius * radius;
+    for_each_candidate(px, py, [&](std::uint32_t i) {
+      const double rx = px - (*x_)[i], ry = py - (*y_)[i];
+      const double r2 = rx * rx + ry * ry;
+      if (r2 < r2max) f(i, r2);
+    });
+  }
+
+private:
+  const std::vector<double>* x_ = nullptr;
+  const std::vector<double>* y_ = nullptr;
+  double x0_ = 0, y0_ = 0, ytop_ = 0, cell_ = 1;
+  long nx_ = 1, ny_ = 1;
+  std::vector<std::uint32_t> start_, idx_;
+};
 
 }  // namespace boomsph

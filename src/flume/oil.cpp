@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include "core/grid.hpp"
 
 namespace boomsph {
 
@@ -80,7 +83,22 @@ void OilTracker::update(const Simulation& sim) {
   const double head = ytop > ybot ? ytop - ybot + c.dx : 0.0;
   const double skirt_tip = b->yc + b->y_skirt_local;
   const double draft_now = c.boom.waterline - skirt_tip;
-  const double support2 = sim.kernel().support() * sim.kernel().support();
+  const double support = sim.kernel().support();
+  // the oil particles in cells of one support, for the neighbours of those that escape beneath
+  // the skirt (made at the first that needs them)
+  std::optional<PointGrid> oil_cells;
+  auto oil_near = [&](std::size_t i) {
+    if (!oil_cells) {
+      std::vector<std::uint8_t> oil(P.size(), 0);
+      std::size_t n = 0;
+      for (std::size_t j = 0; j < P.size(); ++j)
+        if (P.is_fluid(j) && P.phase[j] != carrier_) oil[j] = 1, ++n;
+      oil_cells.emplace(P.x, P.y, support, oil, 4 * n + (1u << 20));
+    }
+    int near = 0;  // the oil particles other than i within the support
+    oil_cells->for_each_within(P.x[i], P.y[i], support, [&](std::uint32_t j, double) { near += j != i; });
+    return near;
+  };
   for (std::size_t i : fresh) {
     crossed[static_cast<std::size_t>(P.id[i])] = 1;
     const double vol = P.mass[i] / sim.rho0()[static_cast<std::size_t>(P.phase[i])];
@@ -92,13 +110,7 @@ void OilTracker::update(const Simulation& sim) {
     } else if (head >= 0.8 * draft_now) {
       m = FailureMode::CriticalAccumulation;
     } else {
-      int near = 0;
-      for (std::size_t j = 0; j < P.size(); ++j) {
-        if (j == i || !P.is_fluid(j) || P.phase[j] == carrier_) continue;
-        const double rx = P.x[j] - P.x[i], ry = P.y[j] - P.y[i];
-        if (rx * rx + ry * ry < support2) ++near;
-      }
-      m = near < 3 ? FailureMode::Entrainment : FailureMode::Drainage;
+      m = oil_near(i) < 3 ? FailureMode::Entrainment : FailureMode::Drainage;
     }
     mode_volume_[static_cast<std::size_t>(m)] += vol;
     if (t_contact_ >= 0 && t > t_contact_ + transient_) escaped_late_ += vol;

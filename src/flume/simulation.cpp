@@ -10,9 +10,9 @@
 #include <map>
 #include <numbers>
 #include <string>
-#include <unordered_map>
 
 #include "core/errors.hpp"
+#include "core/grid.hpp"
 #include "core/passes.hpp"
 #include "flume/absorber.hpp"
 #include "flume/boom.hpp"
@@ -236,24 +236,15 @@ void place_walls(const Case& c, Seeder& S) {
 /// Remove the fluid particles (those before first_solid) closer than 0.9 dx to a solid one.
 void remove_overlaps(Particles& P, std::size_t first_solid, double dx) {
   const std::size_t n = P.size();
-  std::unordered_map<long long, std::vector<std::size_t>> cells;
-  auto key = [&](long long a, long long b) { return (a << 32) ^ (b + 1000000000LL); };
-  for (std::size_t i = first_solid; i < n; ++i)
-    cells[key(static_cast<long long>(std::floor(P.x[i] / dx)), static_cast<long long>(std::floor(P.y[i] / dx)))].push_back(i);
+  std::vector<std::uint8_t> solid(n, 0);
+  std::fill(solid.begin() + static_cast<std::ptrdiff_t>(first_solid), solid.end(), std::uint8_t{1});
+  // cells of dx, fewer where the walls are sparse in their box (the same particles are found)
+  const PointGrid cells(P.x, P.y, dx, solid, 4 * (n - first_solid) + (1u << 20));
   std::vector<std::uint8_t> drop(n, 0);
-  for (std::size_t i = 0; i < first_solid; ++i) {
-    const long long cx = static_cast<long long>(std::floor(P.x[i] / dx)), cy = static_cast<long long>(std::floor(P.y[i] / dx));
-    for (long long a = -1; a <= 1 && !drop[i]; ++a)
-      for (long long b = -1; b <= 1 && !drop[i]; ++b) {
-        auto it = cells.find(key(cx + a, cy + b));
-        if (it == cells.end()) continue;
-        for (std::size_t j : it->second)
-          if (std::hypot(P.x[i] - P.x[j], P.y[i] - P.y[j]) < 0.9 * dx) {
-            drop[i] = 1;
-            break;
-          }
-      }
-  }
+  for (std::size_t i = 0; i < first_solid; ++i)
+    cells.for_each_candidate(P.x[i], P.y[i], [&](std::uint32_t j) {
+      if (!drop[i] && std::hypot(P.x[i] - P.x[j], P.y[i] - P.y[j]) < 0.9 * dx) drop[i] = 1;
+    });
   P.remove_if(drop);
 }
 

@@ -5,8 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "io/case_file.hpp"
+#include "core/grid.hpp"
 #include "core/kernel.hpp"
+#include "io/case_file.hpp"
 
 namespace boomsph {
 
@@ -24,14 +25,9 @@ public:
 
 private:
   template <class F> void near(double px, double py, F&& f) const;
-  const std::vector<double>& x_;
-  const std::vector<double>& y_;
   const std::vector<double>& v_;
   Kernel K_;
-  double x0_ = 0, y0_ = 0, cell_ = 1;
-  long nx_ = 1, ny_ = 1;
-  std::vector<std::uint32_t> start_, idx_;
-  double ymax_ = 0;
+  PointGrid grid_;  // the fluid particles, in cells of one kernel support
 };
 
 }  // namespace boomsph

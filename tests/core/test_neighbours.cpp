@@ -1,12 +1,16 @@
 // The cell grid and the neighbour list against a brute-force search: random and lattice
-// particles, walls among them, with and without a periodic x.
+// particles, walls among them, with and without a periodic x; and the point grid (points near a
+// point, over points left in place) against one.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include "core/grid.hpp"
@@ -173,6 +177,125 @@ TEST(NeighbourList, SameListWithAnyNumberOfThreads) {
   omp_set_num_threads(omp_get_num_procs());
   EXPECT_EQ(one, two);
   EXPECT_EQ(one, three);
+}
+
+TEST(CountingSort, IsAStableSortByKey) {
+  std::mt19937 rng(21u);
+  std::uniform_int_distribution<std::uint32_t> key(0, 9);
+  std::vector<std::uint32_t> keys(500);
+  for (auto& k : keys) k = key(rng);
+  std::vector<std::uint32_t> start, order;
+  counting_sort(keys, 12, start, order);
+  std::vector<std::uint32_t> want(keys.size());
+  for (std::size_t i = 0; i < want.size(); ++i) want[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(want.begin(), want.end(), [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+  EXPECT_EQ(order, want);
+  ASSERT_EQ(start.size(), 13u);
+  for (std::uint32_t k = 0; k < 12; ++k)
+    for (std::uint32_t p = start[k]; p < start[k + 1]; ++p) EXPECT_EQ(keys[order[p]], k);
+  EXPECT_EQ(start[10], keys.size());  // keys 10 and 11 hold nothing
+  EXPECT_EQ(start[12], keys.size());
+}
+
+// The points a PointGrid query visits, in its order, and what brute force finds: every marked
+// point within the radius.
+std::vector<std::uint32_t> within(const PointGrid& g, double px, double py, double radius) {
+  std::vector<std::uint32_t> v;
+  g.for_each_within(px, py, radius, [&](std::uint32_t i, double r2) {
+    EXPECT_GE(r2, 0.0);
+    v.push_back(i);
+  });
+  return v;
+}
+std::set<std::uint32_t> brute_within(const std::vector<double>& x, const std::vector<double>& y,
+                                     const std::vector<std::uint8_t>& use, double px, double py, double radius) {
+  std::set<std::uint32_t> s;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double rx = px - x[i], ry = py - y[i];
+    if ((use.empty() || use[i]) && rx * rx + ry * ry < radius * radius) s.insert(static_cast<std::uint32_t>(i));
+  }
+  return s;
+}
+
+TEST(PointGrid, FindsThePointsABruteForceSearchFinds) {
+  std::mt19937 rng(17u);
+  std::uniform_real_distribution<double> ux(-1.0, 3.0), uy(0.5, 1.5), u01(0.0, 1.0);
+  std::vector<double> x(4000), y(4000);
+  std::vector<std::uint8_t> use(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = ux(rng), y[i] = uy(rng), use[i] = u01(rng) < 0.7;
+  const double cell = 0.05;
+  for (const bool all : {false, true}) {
+    const std::vector<std::uint8_t> mask = all ? std::vector<std::uint8_t>{} : use;
+    const std::vector<std::uint8_t> mask_full = all ? std::vector<std::uint8_t>(x.size(), 1) : use;
+    const PointGrid g(x, y, cell, mask);
+    const PointGrid coarse(x, y, cell, mask, 500);  // far fewer cells than the box needs at 0.05
+    ASSERT_FALSE(g.empty());
+    EXPECT_EQ(g.cell(), cell);
+    EXPECT_GT(coarse.cell(), cell);
+    std::size_t found = 0;
+    // the points themselves, random points in and around the box, and points beyond it
+    std::vector<std::pair<double, double>> queries;
+    for (std::size_t i = 0; i < x.size(); i += 7) queries.emplace_back(x[i], y[i]);
+    for (int k = 0; k < 400; ++k) queries.emplace_back(ux(rng) * 1.2 - 0.3, uy(rng) * 1.4 - 0.4);
+    for (const auto& q : std::vector<std::pair<double, double>>{{-1.04, 1.0}, {3.04, 0.47}, {-50, 1}, {50, 1}, {1, -1e9}, {1, 1e9}})
+      queries.push_back(q);
+    for (const auto& [px, py] : queries)
+      for (const double radius : {cell, 0.6 * cell}) {
+        const auto got = within(g, px, py, radius);
+        const std::set<std::uint32_t> got_set(got.begin(), got.end());
+        ASSERT_EQ(got_set.size(), got.size()) << "a point visited twice";
+        ASSERT_EQ(got_set, brute_within(x, y, mask_full, px, py, radius)) << "at (" << px << ", " << py << ")";
+        const auto got_coarse = within(coarse, px, py, radius);
+        ASSERT_EQ(std::set<std::uint32_t>(got_coarse.begin(), got_coarse.end()), got_set);
+        // the order: rows of cells bottom to top, a row left to right, a cell by index
+        auto key = [&](std::uint32_t i) {
+          return std::tuple{std::floor((y[i] - g.y0()) / g.cell()), std::floor((x[i] - g.x0()) / g.cell()), i};
+        };
+        for (std::size_t k = 1; k < got.size(); ++k) ASSERT_LT(key(got[k - 1]), key(got[k]));
+        found += got.size();
+      }
+    EXPECT_GT(found, queries.size());  // the queries found points
+    // the corner and the top: a cell below and left of the lowest point, the highest point
+    double xa = 1e300, ya = 1e300, yb = -1e300;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (mask_full[i]) xa = std::min(xa, x[i]), ya = std::min(ya, y[i]), yb = std::max(yb, y[i]);
+    EXPECT_EQ(g.x0(), xa - cell);
+    EXPECT_EQ(g.y0(), ya - cell);
+    EXPECT_EQ(g.y_top(), yb);
+  }
+}
+
+TEST(PointGrid, CandidatesAreThe3x3BlockOfCells) {
+  // points on a lattice of spacing 0.1 in cells of 0.25: around a point, the candidates are the
+  // points of the 3x3 block of cells, a superset of those within 0.25
+  std::vector<double> x, y;
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) x.push_back(0.05 + 0.1 * i), y.push_back(0.05 + 0.1 * j);
+  const PointGrid g(x, y, 0.25);
+  std::set<std::uint32_t> cand;
+  g.for_each_candidate(1.0, 1.0, [&](std::uint32_t i) { cand.insert(i); });
+  const auto near = brute_within(x, y, {}, 1.0, 1.0, 0.25);
+  EXPECT_TRUE(std::includes(cand.begin(), cand.end(), near.begin(), near.end()));
+  EXPECT_GT(cand.size(), near.size());
+  for (std::uint32_t i : cand) {
+    EXPECT_LT(std::abs(x[i] - 1.0), 3 * 0.25);
+    EXPECT_LT(std::abs(y[i] - 1.0), 3 * 0.25);
+  }
+}
+
+TEST(PointGrid, NoPointsAndPointsThatAreNotNumbers) {
+  const std::vector<double> x{0.1, 0.2}, y{0.3, 0.4};
+  const PointGrid none(x, y, 0.1, {0, 0});
+  EXPECT_TRUE(none.empty());
+  EXPECT_TRUE(within(none, 0.1, 0.3, 0.1).empty());
+  const PointGrid g(x, y, 0.1);
+  EXPECT_EQ(within(g, 0.1, 0.3, 0.1), (std::vector<std::uint32_t>{0}));
+  EXPECT_TRUE(within(g, std::nan(""), 0.3, 0.1).empty());
+  EXPECT_TRUE(within(g, 0.1, std::numeric_limits<double>::infinity(), 0.1).empty());
+  const std::vector<double> bad{0.1, std::nan("")};
+  EXPECT_THROW(PointGrid(bad, y, 0.1), std::invalid_argument);
+  EXPECT_NO_THROW(PointGrid(bad, y, 0.1, {1, 0}));  // the point left out is not looked at
+  EXPECT_THROW(PointGrid(x, y, 0.0), std::invalid_argument);
 }
 
 }  // namespace
