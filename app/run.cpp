@@ -246,8 +246,6 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
     const double cap = std::min(st.next_output, c.t_end) - sim.time();
     sim.step(cap > eps ? cap : 0);
     oil.update(sim);
-    // a tow speed or current that rises once the boom has met the oil starts to rise now
-    if (oil.t_contact() >= 0) sim.begin_speed_rise(oil.t_contact());
     ++steps_this;
     if (sim.time() >= st.next_output - eps) do_output();
     if (sim.time() >= next_ck - eps) {

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "core/archive.hpp"
 #include "core/errors.hpp"
 #include "flume/boom.hpp"
+#include "flume/oil.hpp"
 #include "flume/simulation.hpp"
 #include "flume/speed_ramp.hpp"
 #include "io/case_file.hpp"
@@ -107,6 +109,87 @@ x_end = 1.0
   again.load(rd);
   EXPECT_EQ(again.boom()->speed_rise_start(), t0);
   EXPECT_EQ(rd.pos, w.buf.size());
+}
+
+// A driver that only steps (and keeps the oil account, as the run does) gets the rise: the step
+// starts it when the oil first meets the boom, at the time the oil account records the contact.
+// Here the slick's front lies 0.675 m in front of the float's face and failure.contact_distance
+// is 0.66 m: the tow brings the boom within it during its start-up. A simulation restored from a
+// checkpoint before the contact starts the rise at the same step.
+TEST(SpeedRamp, StepStartsTheRiseWhenTheOilMeetsTheBoom) {
+  const Case c = parse_case(R"toml(
+[resolution]
+dx = 0.05
+[[phases]]
+name = "water"
+rho0 = 1000.0
+[[phases]]
+name = "oil"
+rho0 = 850.0
+[time]
+end = 1.0
+[flume]
+length = 3.0
+depth = 0.6
+wall_height = 1.0
+[boom]
+x0 = 2.0
+speed = 0.3
+ramp = 0.2
+speed_ramp = 2.0
+float_width = 0.3
+float_height = 0.2
+skirt_length = 0.2
+x_end = 0.5
+[failure]
+contact_distance = 0.66
+[[slick]]
+phase = "oil"
+min = [0.5, 0.6]
+max = [1.2, 0.7]
+)toml",
+                            "rise.toml");
+  Simulation sim(c);  // stepped, its oil account updated after each step
+  OilTracker oil(sim);
+  Simulation bare(c);  // stepped, nothing else
+  ASSERT_TRUE(sim.speed_rise_pending());
+  std::unique_ptr<Simulation> resumed;
+  while (oil.t_contact() < 0 && sim.time() < 0.5) {
+    ASSERT_LT(sim.boom()->speed_rise_start(), 0) << "a rise before the contact";
+    ASSERT_LT(bare.boom()->speed_rise_start(), 0);
+    sim.step();
+    oil.update(sim);
+    bare.step();
+    if (sim.steps() == 10) {  // a checkpoint, well before the contact
+      ASSERT_LT(oil.t_contact(), 0);
+      ArchiveWriter w;
+      bare.save(w);
+      resumed = std::make_unique<Simulation>(c);
+      ArchiveReader rd{w.buf};
+      resumed->load(rd);
+    }
+  }
+  const double t0 = oil.t_contact();
+  ASSERT_GT(t0, 0.0) << "the contact comes after the start";
+  ASSERT_TRUE(resumed);
+  EXPECT_GT(sim.steps(), 10);
+  EXPECT_LT(t0, 0.2) << "within the start-up";
+  EXPECT_EQ(sim.boom()->speed_rise_start(), t0);
+  EXPECT_EQ(bare.boom()->speed_rise_start(), t0);
+  EXPECT_FALSE(sim.speed_rise_pending());
+  while (resumed->steps() < bare.steps()) {
+    EXPECT_LT(resumed->boom()->speed_rise_start(), 0);
+    resumed->step();
+  }
+  EXPECT_EQ(resumed->time(), t0);
+  EXPECT_EQ(resumed->boom()->speed_rise_start(), t0);
+  // the tow speed then rises
+  while (sim.time() < t0 + 0.1) sim.step();
+  SpeedRamp r;
+  r.base = 0.3, r.startup = 0.2, r.rate = 2.0;
+  const double t1 = sim.time();
+  EXPECT_NEAR(-sim.boom()->vx, r.speed(t1, t0), 1e-12);
+  EXPECT_GT(r.speed(t1, t0), r.speed(t1, -1) + 0.1);
 }
 
 TEST(SpeedRamp, CaseKeysAreChecked) {

@@ -31,12 +31,34 @@ OilTracker::OilTracker(const Simulation& sim) {
   threshold_ = c.failure.threshold;
   for (std::size_t p = 0; p < c.phases.size(); ++p)
     if (static_cast<int>(p) != carrier_) initial_oil_mass_ += sim.initial_phase_mass(static_cast<int>(p));
-  if (c.inlet.enabled && c.inlet.phase != carrier_) x_source_min_ = c.inlet.x_center - 0.5 * c.inlet.width;
+  x_source_min_ = oil_source_x_min(c);
+}
+
+double oil_source_x_min(const Case& c) {
+  const int carrier = c.carrier_phase();
+  double x = std::numeric_limits<double>::infinity();
+  if (c.inlet.enabled && c.inlet.phase != carrier) x = c.inlet.x_center - 0.5 * c.inlet.width;
   for (const auto& s : c.slicks) {
-    if (s.phase == carrier_) continue;
-    if (s.is_box) x_source_min_ = std::min(x_source_min_, s.min[0]);
-    for (const auto& v : s.polygon) x_source_min_ = std::min(x_source_min_, v[0]);
+    if (s.phase == carrier) continue;
+    if (s.is_box) x = std::min(x, s.min[0]);
+    for (const auto& v : s.polygon) x = std::min(x, v[0]);
   }
+  return x;
+}
+
+bool oil_meets_boom(const Simulation& sim, double x_source_min) {
+  const Case& c = sim.config();
+  const int carrier = c.carrier_phase();
+  const Boom* b = c.boom.enabled && carrier >= 0 ? sim.boom() : nullptr;
+  if (!b) return false;
+  const Particles& P = sim.particles();
+  const double x_trail = b->xc + b->x_trail_local;
+  const double x_face = b->xc - 0.5 * c.boom.float_width;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i) && P.phase[i] != carrier && P.x[i] < x_trail &&
+        boom_meets_oil(x_face, P.x[i], c.failure.contact_distance, x_source_min))
+      return true;
+  return false;
 }
 
 void OilTracker::update(const Simulation& sim) {
@@ -61,13 +83,12 @@ void OilTracker::update(const Simulation& sim) {
       if (failure_time_ < 0 || submerged_time_ < failure_time_) failure_time_ = submerged_time_;
     }
   }
+  if (t_contact_ < 0 && oil_meets_boom(sim, x_source_min_)) t_contact_ = t;
   std::vector<std::size_t> fresh;
   for (std::size_t i = 0; i < P.size(); ++i) {
     if (!P.is_fluid(i) || P.phase[i] == carrier_) continue;
     const auto id = static_cast<std::size_t>(P.id[i]);
     if (id >= crossed.size()) crossed.resize(id + 1024, 0);
-    if (t_contact_ < 0 && P.x[i] < x_trail && boom_meets_oil(x_face, P.x[i], c.failure.contact_distance, x_source_min_))
-      t_contact_ = t;
     if (!crossed[id] && P.x[i] > x_trail) fresh.push_back(i);
   }
   if (fresh.empty()) return;

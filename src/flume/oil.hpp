@@ -35,6 +35,15 @@ bool run_is_over(const Simulation& sim, const OilTracker& oil);
 /// touching is being held.
 bool boom_meets_oil(double x_face, double x_oil, double contact_distance, double x_source_min);
 
+/// Left edge of the places case c puts oil (inlet zone, initial slicks); +inf without any.
+double oil_source_x_min(const Case& c);
+
+/// The boom meets the oil now: boom_meets_oil holds for some oil particle that has not passed the
+/// boom's trailing edge, x_source_min being oil_source_x_min of the case. False where there is no
+/// boom or no carrier phase. The oil account's contact time (OilTracker::t_contact) and the start
+/// of a rising speed (Simulation::step) are the first step's end where it holds.
+bool oil_meets_boom(const Simulation& sim, double x_source_min);
+
 struct OilAccount {
   double released = 0;      // oil volume (m^2 per metre) created so far, initial slicks included
   double not_released = 0;  // still to come from the inlet

@@ -20,6 +20,7 @@
 #include "flume/flap.hpp"
 #include "flume/geometry.hpp"
 #include "flume/inlet.hpp"
+#include "flume/oil.hpp"
 
 namespace boomsph {
 
@@ -342,7 +343,7 @@ Box domain_of(const Case& c, const Particles& P, double support) {
 
 }  // namespace
 
-Simulation::Simulation(const Case& c) : case_(c) {
+Simulation::Simulation(const Case& c) : case_(c), oil_x_source_min_(oil_source_x_min(c)) {
   const double dx = case_.dx;
   const double rho_wall = case_.phases.front().rho0;
 
@@ -474,6 +475,16 @@ Simulation::Simulation(const Case& c) : case_(c) {
 
 double Simulation::oil_removed_mass() const { return sink_ ? sink_->mass() : 0.0; }
 double Simulation::oil_removed_volume() const { return sink_ ? sink_->volume() : 0.0; }
+
+void Simulation::step(double dt_cap) {
+  sys_->step(dt_cap);
+  if (speed_rise_pending() && oil_meets_boom(*this, oil_x_source_min_)) begin_speed_rise(time());
+}
+
+bool Simulation::speed_rise_pending() const {
+  return (boom_ && case_.boom.speed_ramp > 0 && boom_->speed_rise_start() < 0) ||
+         (current_ && case_.current.speed_ramp > 0 && current_->speed_rise_start() < 0);
+}
 
 void Simulation::begin_speed_rise(double t) {
   if (boom_) boom_->begin_speed_rise(t);

@@ -24,9 +24,10 @@ public:
   /// geometry does not make a runnable system.
   explicit Simulation(const Case& c);
 
-  /// Advance one time step, no longer than dt_cap (if > 0). Throws InstabilityError when the
-  /// run goes unstable.
-  void step(double dt_cap = 0) { sys_->step(dt_cap); }
+  /// Advance one time step, no longer than dt_cap (if > 0). A tow speed or current that rises
+  /// once the boom has met the oil starts to rise at the end of the first step where it has
+  /// (oil_meets_boom, flume/oil.hpp). Throws InstabilityError when the run goes unstable.
+  void step(double dt_cap = 0);
 
   const Case& config() const { return case_; }
   System& system() { return *sys_; }
@@ -66,8 +67,11 @@ public:
   double oil_removed_volume() const;
 
   /// The boom has met the oil at time t: a tow speed (boom.speed_ramp) or a current's target
-  /// (current.speed_ramp) that rises starts to rise then. Later calls change nothing.
+  /// (current.speed_ramp) that rises starts to rise then. Later calls change nothing. step()
+  /// calls it when the oil first meets the boom.
   void begin_speed_rise(double t);
+  /// A speed that rises (boom.speed_ramp, current.speed_ramp) has not started to rise yet.
+  bool speed_rise_pending() const;
   /// The speed of the water past the boom that the case imposes at time t (m/s): the tow speed
   /// plus the current's target speed.
   double imposed_speed(double t) const;
@@ -88,6 +92,7 @@ private:
   Inlet* inlet_ = nullptr;
   Current* current_ = nullptr;
   OilSink* sink_ = nullptr;
+  double oil_x_source_min_ = 0;  // oil_source_x_min of the case, for the contact test in step()
 };
 
 }  // namespace boomsph
