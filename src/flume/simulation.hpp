@@ -1,7 +1,8 @@
 #pragma once
 // A case made runnable: the particles of its regions, walls, flume, flap and boom, placed and
 // given their initial density; the core System over them; and the components the case asks for
-// (flap, boom, inlet, absorber). Everything after construction is the System's step.
+// (flap, boom, inlet, absorber, current, oil sink). Everything after construction is the System's
+// step, and the start of a rising speed once the oil meets the boom (step()).
 #include <memory>
 #include <string>
 #include <vector>
