@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include "core/grid.hpp"
 
 namespace boomsph {
 
@@ -28,12 +31,34 @@ OilTracker::OilTracker(const Simulation& sim) {
   threshold_ = c.failure.threshold;
   for (std::size_t p = 0; p < c.phases.size(); ++p)
     if (static_cast<int>(p) != carrier_) initial_oil_mass_ += sim.initial_phase_mass(static_cast<int>(p));
-  if (c.inlet.enabled && c.inlet.phase != carrier_) x_source_min_ = c.inlet.x_center - 0.5 * c.inlet.width;
+  x_source_min_ = oil_source_x_min(c);
+}
+
+double oil_source_x_min(const Case& c) {
+  const int carrier = c.carrier_phase();
+  double x = std::numeric_limits<double>::infinity();
+  if (c.inlet.enabled && c.inlet.phase != carrier) x = c.inlet.x_center - 0.5 * c.inlet.width;
   for (const auto& s : c.slicks) {
-    if (s.phase == carrier_) continue;
-    if (s.is_box) x_source_min_ = std::min(x_source_min_, s.min[0]);
-    for (const auto& v : s.polygon) x_source_min_ = std::min(x_source_min_, v[0]);
+    if (s.phase == carrier) continue;
+    if (s.is_box) x = std::min(x, s.min[0]);
+    for (const auto& v : s.polygon) x = std::min(x, v[0]);
   }
+  return x;
+}
+
+bool oil_meets_boom(const Simulation& sim, double x_source_min) {
+  const Case& c = sim.config();
+  const int carrier = c.carrier_phase();
+  const Boom* b = c.boom.enabled && carrier >= 0 ? sim.boom() : nullptr;
+  if (!b) return false;
+  const Particles& P = sim.particles();
+  const double x_trail = b->xc + b->x_trail_local;
+  const double x_face = b->xc - 0.5 * c.boom.float_width;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i) && P.phase[i] != carrier && P.x[i] < x_trail &&
+        boom_meets_oil(x_face, P.x[i], c.failure.contact_distance, x_source_min))
+      return true;
+  return false;
 }
 
 void OilTracker::update(const Simulation& sim) {
@@ -58,13 +83,12 @@ void OilTracker::update(const Simulation& sim) {
       if (failure_time_ < 0 || submerged_time_ < failure_time_) failure_time_ = submerged_time_;
     }
   }
+  if (t_contact_ < 0 && oil_meets_boom(sim, x_source_min_)) t_contact_ = t;
   std::vector<std::size_t> fresh;
   for (std::size_t i = 0; i < P.size(); ++i) {
     if (!P.is_fluid(i) || P.phase[i] == carrier_) continue;
     const auto id = static_cast<std::size_t>(P.id[i]);
     if (id >= crossed.size()) crossed.resize(id + 1024, 0);
-    if (t_contact_ < 0 && P.x[i] < x_trail && boom_meets_oil(x_face, P.x[i], c.failure.contact_distance, x_source_min_))
-      t_contact_ = t;
     if (!crossed[id] && P.x[i] > x_trail) fresh.push_back(i);
   }
   if (fresh.empty()) return;
@@ -80,7 +104,22 @@ void OilTracker::update(const Simulation& sim) {
   const double head = ytop > ybot ? ytop - ybot + c.dx : 0.0;
   const double skirt_tip = b->yc + b->y_skirt_local;
   const double draft_now = c.boom.waterline - skirt_tip;
-  const double support2 = sim.kernel().support() * sim.kernel().support();
+  const double support = sim.kernel().support();
+  // the oil particles in cells of one support, for the neighbours of those that escape beneath
+  // the skirt (made at the first that needs them)
+  std::optional<PointGrid> oil_cells;
+  auto oil_near = [&](std::size_t i) {
+    if (!oil_cells) {
+      std::vector<std::uint8_t> oil(P.size(), 0);
+      std::size_t n = 0;
+      for (std::size_t j = 0; j < P.size(); ++j)
+        if (P.is_fluid(j) && P.phase[j] != carrier_) oil[j] = 1, ++n;
+      oil_cells.emplace(P.x, P.y, support, oil, 4 * n + (1u << 20));
+    }
+    int near = 0;  // the oil particles other than i within the support
+    oil_cells->for_each_within(P.x[i], P.y[i], support, [&](std::uint32_t j, double) { near += j != i; });
+    return near;
+  };
   for (std::size_t i : fresh) {
     crossed[static_cast<std::size_t>(P.id[i])] = 1;
     const double vol = P.mass[i] / sim.rho0()[static_cast<std::size_t>(P.phase[i])];
@@ -92,13 +131,7 @@ void OilTracker::update(const Simulation& sim) {
     } else if (head >= 0.8 * draft_now) {
       m = FailureMode::CriticalAccumulation;
     } else {
-      int near = 0;
-      for (std::size_t j = 0; j < P.size(); ++j) {
-        if (j == i || !P.is_fluid(j) || P.phase[j] == carrier_) continue;
-        const double rx = P.x[j] - P.x[i], ry = P.y[j] - P.y[i];
-        if (rx * rx + ry * ry < support2) ++near;
-      }
-      m = near < 3 ? FailureMode::Entrainment : FailureMode::Drainage;
+      m = oil_near(i) < 3 ? FailureMode::Entrainment : FailureMode::Drainage;
     }
     mode_volume_[static_cast<std::size_t>(m)] += vol;
     if (t_contact_ >= 0 && t > t_contact_ + transient_) escaped_late_ += vol;
