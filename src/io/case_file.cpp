@@ -305,415 +305,550 @@ FluidRegion read_region(Section& s, const Case& c, bool need_phase) {
   return r;
 }
 
-Case build(const toml::table& root, const std::string& file) {
-  Case c;
-  c.file = file;
-  Section top(&root, file, "", nullptr);
+// ---------------------------------------------------------------------------------------------
+// One reader per section of the case file. Each reads its keys and checks each value as it goes,
+// and ends with finish() (an unknown key in the section is an error). A reader may use what the
+// readers before it have read (the phases, the flume, the boom): build() calls them in a fixed
+// order, and that order also decides which error a file with several is told about first.
 
-  {
-    Section s = top.sub("case");
-    c.name = s.str("name", std::filesystem::path(file).stem().string());
-    c.description = s.str("description", "");
-    s.finish();
+/// A section that only a flume case can have: `name` is how messages name it ("[boom]").
+void require_flume(const Section& s, const Case& c, const char* name) {
+  if (!c.flume.enabled) s.fail_section(fmt::format("{} needs a [flume]", name));
+}
+
+/// The speed that rises once the boom meets the oil (a rising tow, boom.*, or a rising current,
+/// current.*; `what` is "tow" or "current"): speed_ramp, and speed_max, where it ends, which needs
+/// speed_ramp > 0 and is at least `speed`.
+void read_rising_speed(Section& s, const char* what, double speed, double& speed_ramp, double& speed_max) {
+  speed_ramp = s.in_range("speed_ramp", 0.0, 0.0, 100.0);
+  if (!s.has("speed_max")) return;
+  if (!(speed_ramp > 0))
+    s.fail("speed_max", fmt::format("is the speed at which a rising {} ends: it needs {} > 0", what,
+                                    s.key_path("speed_ramp")));
+  speed_max = s.in_range("speed_max", 0.0, 0.0, 20.0);
+  if (speed_max < speed)
+    s.fail("speed_max", fmt::format("must be at least {} = {} m/s (got {})", s.key_path("speed"), speed, speed_max));
+}
+
+/// [case]: the name (by default the file's stem) and a description.
+void read_case_info(Section& top, Case& c) {
+  Section s = top.sub("case");
+  c.name = s.str("name", std::filesystem::path(c.file).stem().string());
+  c.description = s.str("description", "");
+  s.finish();
+}
+
+/// [resolution] (required): dx and h_over_dx.
+void read_resolution(Section& top, Case& c) {
+  Section s = top.sub("resolution");
+  if (!s.present()) top.fail_section("missing section [resolution] (it needs dx)");
+  c.dx = s.num_req("dx");
+  if (!(c.dx > 0)) s.fail("dx", fmt::format("must be > 0 (got {})", c.dx));
+  if (c.dx < 1e-6) s.fail("dx", fmt::format("must be >= 1e-6 m (got {})", c.dx));
+  c.h_over_dx = s.in_range("h_over_dx", 1.3, 0.8, 3.0);
+  s.finish();
+}
+
+/// [kernel]: the smoothing kernel's type.
+void read_kernel(Section& top, Case& c) {
+  Section s = top.sub("kernel");
+  const std::string k = s.str("type", "new_cubic");
+  try {
+    c.kernel = kernel_from_name(k);
+  } catch (const std::invalid_argument&) {
+    s.fail("type", fmt::format("unknown kernel '{}' (new_cubic, cubic_spline, wendland)", k));
   }
-  {
-    Section s = top.sub("resolution");
-    if (!s.present()) top.fail_section("missing section [resolution] (it needs dx)");
-    c.dx = s.num_req("dx");
-    if (!(c.dx > 0)) s.fail("dx", fmt::format("must be > 0 (got {})", c.dx));
-    if (c.dx < 1e-6) s.fail("dx", fmt::format("must be >= 1e-6 m (got {})", c.dx));
-    c.h_over_dx = s.in_range("h_over_dx", 1.3, 0.8, 3.0);
-    s.finish();
+  s.finish();
+}
+
+/// One [[phases]] entry, appended to c.phases; returns its role as given ("" when none is).
+std::string read_phase(Section& s, Case& c) {
+  PhaseDef p;
+  p.name = s.str_req("name");
+  if (p.name.empty()) s.fail("name", "must not be empty");
+  if (c.phase_index(p.name) >= 0) s.fail("name", fmt::format("phase '{}' defined twice", p.name));
+  p.rho0 = s.num_req("rho0");
+  if (!(p.rho0 > 0) || p.rho0 > 1e5) s.fail("rho0", fmt::format("must be in (0, 1e5] kg/m^3 (got {})", p.rho0));
+  p.nu = s.nonneg("nu", 1e-6);
+  if (p.nu > 100) s.fail("nu", fmt::format("must be <= 100 m^2/s (got {})", p.nu));
+  const std::string role = s.has("role") ? s.str("role", "") : std::string();
+  if (!role.empty() && role != "carrier" && role != "oil")
+    s.fail("role", fmt::format("must be \"carrier\" (the water) or \"oil\" (got \"{}\")", role));
+  s.finish();
+  c.phases.push_back(p);
+  return role;
+}
+
+/// The phases' roles: the carrier is the phase given role = "carrier"; without any role, the
+/// phase named "water", else the first phase. Every other phase is an oil.
+void assign_phase_roles(std::vector<Section>& ph, const std::vector<std::string>& roles, Case& c) {
+  std::size_t carriers = 0, carrier = 0;
+  bool any_role = false;
+  for (std::size_t i = 0; i < roles.size(); ++i) {
+    any_role = any_role || !roles[i].empty();
+    if (roles[i] == "carrier") ++carriers, carrier = i;
   }
-  {
-    Section s = top.sub("kernel");
-    const std::string k = s.str("type", "new_cubic");
-    try {
-      c.kernel = kernel_from_name(k);
-    } catch (const std::invalid_argument&) {
-      s.fail("type", fmt::format("unknown kernel '{}' (new_cubic, cubic_spline, wendland)", k));
-    }
-    s.finish();
+  if (carriers > 1) ph[carrier].fail("role", "only one phase can be the carrier");
+  if (!any_role) {
+    const int w = c.phase_index("water");
+    carrier = w >= 0 ? static_cast<std::size_t>(w) : 0;
+    carriers = 1;
   }
-  {
-    auto ph = top.tables("phases", 32);
-    std::vector<std::string> roles;
-    if (ph.empty()) top.fail_section("missing [[phases]]: define at least one fluid phase (name, rho0, nu)");
-    for (auto& s : ph) {
-      PhaseDef p;
-      p.name = s.str_req("name");
-      if (p.name.empty()) s.fail("name", "must not be empty");
-      if (c.phase_index(p.name) >= 0) s.fail("name", fmt::format("phase '{}' defined twice", p.name));
-      p.rho0 = s.num_req("rho0");
-      if (!(p.rho0 > 0) || p.rho0 > 1e5) s.fail("rho0", fmt::format("must be in (0, 1e5] kg/m^3 (got {})", p.rho0));
-      p.nu = s.nonneg("nu", 1e-6);
-      if (p.nu > 100) s.fail("nu", fmt::format("must be <= 100 m^2/s (got {})", p.nu));
-      roles.push_back(s.has("role") ? s.str("role", "") : std::string());
-      if (!roles.back().empty() && roles.back() != "carrier" && roles.back() != "oil")
-        s.fail("role", fmt::format("must be \"carrier\" (the water) or \"oil\" (got \"{}\")", roles.back()));
-      s.finish();
-      c.phases.push_back(p);
-    }
-    // The carrier is the phase given role = "carrier"; without any role, the phase named
-    // "water", else the first phase. Every other phase is an oil.
-    std::size_t carriers = 0, carrier = 0;
-    bool any_role = false;
-    for (std::size_t i = 0; i < roles.size(); ++i) {
-      any_role = any_role || !roles[i].empty();
-      if (roles[i] == "carrier") ++carriers, carrier = i;
-    }
-    if (carriers > 1) ph[carrier].fail("role", "only one phase can be the carrier");
-    if (!any_role) {
-      const int w = c.phase_index("water");
-      carrier = w >= 0 ? static_cast<std::size_t>(w) : 0;
-      carriers = 1;
-    }
-    for (std::size_t i = 0; i < c.phases.size(); ++i)
-      c.phases[i].role = carriers == 1 && i == carrier ? PhaseRole::Carrier : PhaseRole::Oil;
+  for (std::size_t i = 0; i < c.phases.size(); ++i)
+    c.phases[i].role = carriers == 1 && i == carrier ? PhaseRole::Carrier : PhaseRole::Oil;
+}
+
+/// [[phases]] (at least one): the fluid phases and their roles.
+void read_phases(Section& top, Case& c) {
+  auto ph = top.tables("phases", 32);
+  if (ph.empty()) top.fail_section("missing [[phases]]: define at least one fluid phase (name, rho0, nu)");
+  std::vector<std::string> roles;
+  for (auto& s : ph) roles.push_back(read_phase(s, c));
+  assign_phase_roles(ph, roles, c);
+}
+
+/// [numerics]: the floating-point precision.
+void read_numerics(Section& top, Case& c) {
+  Section s = top.sub("numerics");
+  const std::string pr = s.str("precision", "double");
+  if (pr == "double") c.precision = Model::Precision::Double;
+  else if (pr == "mixed") c.precision = Model::Precision::Mixed;
+  else s.fail("precision", fmt::format("must be \"double\" or \"mixed\" (got \"{}\")", pr));
+  s.finish();
+}
+
+/// The [physics] keys that choose a form: wall_pressure, pressure_form, interface_viscosity and
+/// interface_term.
+void read_physics_forms(Section& s, Case& c) {
+  const std::string wp = s.str("wall_pressure", "extrapolated");
+  if (wp == "extrapolated") c.wall_pressure = Model::WallPressure::Extrapolated;
+  else if (wp == "mirror") c.wall_pressure = Model::WallPressure::Mirror;
+  else if (wp == "mirror_hydrostatic") c.wall_pressure = Model::WallPressure::MirrorHydrostatic;
+  else s.fail("wall_pressure", "must be \"extrapolated\", \"mirror\" or \"mirror_hydrostatic\"");
+  const std::string pf = s.str("pressure_form", "paper");
+  if (pf == "paper") c.pressure_form = Model::PressureForm::Paper;
+  else if (pf == "colagrossi") c.pressure_form = Model::PressureForm::Colagrossi;
+  else s.fail("pressure_form", "must be \"paper\" or \"colagrossi\"");
+  const std::string iv = s.str("interface_viscosity", "sum");
+  if (iv == "sum") c.interface_viscosity = Model::InterfaceViscosity::Sum;
+  else if (iv == "harmonic") c.interface_viscosity = Model::InterfaceViscosity::Harmonic;
+  else s.fail("interface_viscosity", fmt::format("must be \"sum\" (eq. 14 as printed) or \"harmonic\" (got \"{}\")", iv));
+  const std::string it = s.str("interface_term", "paper");
+  if (it == "paper") c.interface_term = Model::InterfaceTerm::Paper;
+  else if (it == "difference") c.interface_term = Model::InterfaceTerm::Difference;
+  else s.fail("interface_term", fmt::format("must be \"paper\" ((1 + C_ab) on the pressure, eq. 13/16) or \"difference\" (got \"{}\")", it));
+}
+
+/// [physics]: gravity, the equation of state, the viscosity and wall models, the corrections.
+void read_physics(Section& top, Case& c) {
+  Section s = top.sub("physics");
+  c.gravity = s.vec2("gravity", c.gravity, kMaxAccel);
+  c.sound_speed = s.in_range("sound_speed", 0.0, 0.0, 1.0e5);
+  c.shepard_interval = static_cast<int>(s.integer("shepard_interval", 30, 0, 1000000));
+  c.free_surface_beta = s.in_range("free_surface_beta", 0.9, 0.0, 1.0);
+  c.interface_cp = s.in_range("interface_cp", 0.2, 0.0, 10.0);
+  c.smagorinsky_cs = s.in_range("smagorinsky_cs", 0.12, 0.0, 1.0);
+  c.yoshizawa_ci = s.in_range("yoshizawa_ci", 0.0066, 0.0, 1.0);
+  c.delta_sph = s.in_range("delta_sph", 0.0, 0.0, 1.0);
+  c.artificial_viscosity = s.in_range("artificial_viscosity", 0.0, 0.0, 10.0);
+  c.laminar_viscosity = s.boolean("laminar_viscosity", true);
+  c.wall_no_slip = s.boolean("wall_no_slip", true);
+  read_physics_forms(s, c);
+  c.hydrostatic_init = s.boolean("hydrostatic_init", true);
+  c.kernel_correction = s.boolean("kernel_correction", true);
+  c.body_force = s.vec2("body_force", {0, 0}, kMaxAccel);
+  s.finish();
+}
+
+/// [time] (required): the end, the time step's bounds, the output interval, the scheme.
+void read_time(Section& top, Case& c) {
+  Section s = top.sub("time");
+  if (!s.present()) top.fail_section("missing section [time] (it needs end)");
+  c.t_end = s.num_req("end");
+  if (!(c.t_end > 0)) s.fail("end", fmt::format("must be > 0 (got {})", c.t_end));
+  c.cfl = s.in_range("cfl", 0.2, 1e-3, 1.0);
+  if (c.cfl <= 0) s.fail("cfl", "must be > 0");
+  c.output_interval = s.positive("output_interval", std::min(0.1, c.t_end / 10));
+  c.dt_min = s.positive("dt_min", 1e-9);
+  c.dt_max = s.positive("dt_max", 1e-2);
+  c.max_steps = s.integer("max_steps", 0, 0, 1000000000000L);
+  const std::string scheme = s.str("scheme", "position_verlet");
+  if (scheme == "position_verlet") c.scheme = Model::Scheme::PositionVerlet;
+  else if (scheme == "verlet") c.scheme = Model::Scheme::Verlet;
+  else s.fail("scheme", fmt::format("must be \"position_verlet\" or \"verlet\" (got \"{}\")", scheme));
+  c.verlet_steps = s.integer("verlet_steps", 40, 1, 1000000);
+  if (c.dt_min > c.dt_max) s.fail("dt_min", fmt::format("must be <= time.dt_max (got {} > {})", c.dt_min, c.dt_max));
+  if (c.t_end / c.output_interval > kMaxOutputs)
+    s.fail("output_interval", fmt::format("{} s over end = {} s asks for {:.3g} outputs (at most {:g}); raise it",
+                                          c.output_interval, c.t_end, c.t_end / c.output_interval, kMaxOutputs));
+  s.finish();
+}
+
+/// [domain]: an explicit domain (min, max; else it follows from the geometry) and periodic_x.
+void read_domain(Section& top, Case& c) {
+  Section s = top.sub("domain");
+  if (s.has("min") || s.has("max")) {
+    c.domain_auto = false;
+    c.domain_min = s.vec2_req("min");
+    c.domain_max = s.vec2_req("max");
+    if (!(c.domain_max[0] > c.domain_min[0] && c.domain_max[1] > c.domain_min[1]))
+      s.fail("max", "domain must have max > min in x and y");
   }
-  {
-    Section s = top.sub("numerics");
-    const std::string pr = s.str("precision", "double");
-    if (pr == "double") c.precision = Model::Precision::Double;
-    else if (pr == "mixed") c.precision = Model::Precision::Mixed;
-    else s.fail("precision", fmt::format("must be \"double\" or \"mixed\" (got \"{}\")", pr));
-    s.finish();
+  c.periodic_x = s.boolean("periodic_x", false);
+  if (c.periodic_x && c.domain_auto) s.fail_section("periodic_x needs an explicit domain (min, max)");
+  s.finish();
+}
+
+/// [output]: snapshots, checkpoints, pictures, the animation and its zoom.
+void read_output(Section& top, Case& c) {
+  Section s = top.sub("output");
+  c.snapshots = s.boolean("snapshots", true);
+  c.checkpoint_interval = s.num("checkpoint_interval", -1);
+  if (s.has("checkpoint_interval") && !(c.checkpoint_interval > 0))
+    s.fail("checkpoint_interval", "must be > 0");
+  if (s.has("checkpoint_interval") && c.t_end / c.checkpoint_interval > kMaxOutputs)
+    s.fail("checkpoint_interval", fmt::format("asks for {:.3g} checkpoints (at most {:g}); raise it",
+                                              c.t_end / c.checkpoint_interval, kMaxOutputs));
+  c.picture_times = s.numbers("pictures");
+  c.picture_every = static_cast<int>(s.integer("picture_every", 0, 0, 1000000));
+  c.animation = s.boolean("animation", false);
+  c.zoom = s.numbers("zoom");
+  if (!c.zoom.empty() && (c.zoom.size() != 4 || !(c.zoom[1] > c.zoom[0]) || !(c.zoom[3] > c.zoom[2])))
+    s.fail("zoom", "expected [xmin, xmax, ymin, ymax] with max > min");
+  for (double z : c.zoom)
+    if (std::abs(z) > kMaxCoord) s.fail("zoom", fmt::format("coordinates must lie in [-{:g}, {:g}] m", kMaxCoord, kMaxCoord));
+  s.finish();
+}
+
+/// [flume]: the numerical flume (its length, depth and walls), filled with the carrier phase.
+void read_flume(Section& top, Case& c) {
+  Section s = top.sub("flume");
+  if (s.present()) {
+    c.flume.enabled = true;
+    c.flume.length = s.in_range("length", 18.0, 0.1, 1e4);
+    c.flume.depth = s.in_range("depth", 2.5, 0.01, 1e3);
+    c.flume.wall_height = s.in_range("wall_height", 3.5, 0.01, 1e3);
+    if (c.flume.wall_height <= c.flume.depth) s.fail("wall_height", "must be above the water depth");
+    c.flume.layers = static_cast<int>(s.integer("layers", 3, 1, 10));
+    if (c.carrier_phase() < 0)
+      s.fail_section("a flume needs a carrier phase (the water it is filled with): give one [[phases]] role = \"carrier\"");
   }
-  {
-    Section s = top.sub("physics");
-    c.gravity = s.vec2("gravity", c.gravity, kMaxAccel);
-    c.sound_speed = s.in_range("sound_speed", 0.0, 0.0, 1.0e5);
-    c.shepard_interval = static_cast<int>(s.integer("shepard_interval", 30, 0, 1000000));
-    c.free_surface_beta = s.in_range("free_surface_beta", 0.9, 0.0, 1.0);
-    c.interface_cp = s.in_range("interface_cp", 0.2, 0.0, 10.0);
-    c.smagorinsky_cs = s.in_range("smagorinsky_cs", 0.12, 0.0, 1.0);
-    c.yoshizawa_ci = s.in_range("yoshizawa_ci", 0.0066, 0.0, 1.0);
-    c.delta_sph = s.in_range("delta_sph", 0.0, 0.0, 1.0);
-    c.artificial_viscosity = s.in_range("artificial_viscosity", 0.0, 0.0, 10.0);
-    c.laminar_viscosity = s.boolean("laminar_viscosity", true);
-    c.wall_no_slip = s.boolean("wall_no_slip", true);
-    {
-      const std::string wp = s.str("wall_pressure", "extrapolated");
-      if (wp == "extrapolated") c.wall_pressure = Model::WallPressure::Extrapolated;
-      else if (wp == "mirror") c.wall_pressure = Model::WallPressure::Mirror;
-      else if (wp == "mirror_hydrostatic") c.wall_pressure = Model::WallPressure::MirrorHydrostatic;
-      else s.fail("wall_pressure", "must be \"extrapolated\", \"mirror\" or \"mirror_hydrostatic\"");
-      const std::string pf = s.str("pressure_form", "paper");
-      if (pf == "paper") c.pressure_form = Model::PressureForm::Paper;
-      else if (pf == "colagrossi") c.pressure_form = Model::PressureForm::Colagrossi;
-      else s.fail("pressure_form", "must be \"paper\" or \"colagrossi\"");
-      const std::string iv = s.str("interface_viscosity", "sum");
-      if (iv == "sum") c.interface_viscosity = Model::InterfaceViscosity::Sum;
-      else if (iv == "harmonic") c.interface_viscosity = Model::InterfaceViscosity::Harmonic;
-      else s.fail("interface_viscosity", fmt::format("must be \"sum\" (eq. 14 as printed) or \"harmonic\" (got \"{}\")", iv));
-      const std::string it = s.str("interface_term", "paper");
-      if (it == "paper") c.interface_term = Model::InterfaceTerm::Paper;
-      else if (it == "difference") c.interface_term = Model::InterfaceTerm::Difference;
-      else s.fail("interface_term", fmt::format("must be \"paper\" ((1 + C_ab) on the pressure, eq. 13/16) or \"difference\" (got \"{}\")", it));
-    }
-    c.hydrostatic_init = s.boolean("hydrostatic_init", true);
-    c.kernel_correction = s.boolean("kernel_correction", true);
-    c.body_force = s.vec2("body_force", {0, 0}, kMaxAccel);
-    s.finish();
-  }
-  {
-    Section s = top.sub("time");
-    if (!s.present()) top.fail_section("missing section [time] (it needs end)");
-    c.t_end = s.num_req("end");
-    if (!(c.t_end > 0)) s.fail("end", fmt::format("must be > 0 (got {})", c.t_end));
-    c.cfl = s.in_range("cfl", 0.2, 1e-3, 1.0);
-    if (c.cfl <= 0) s.fail("cfl", "must be > 0");
-    c.output_interval = s.positive("output_interval", std::min(0.1, c.t_end / 10));
-    c.dt_min = s.positive("dt_min", 1e-9);
-    c.dt_max = s.positive("dt_max", 1e-2);
-    c.max_steps = s.integer("max_steps", 0, 0, 1000000000000L);
-    const std::string scheme = s.str("scheme", "position_verlet");
-    if (scheme == "position_verlet") c.scheme = Model::Scheme::PositionVerlet;
-    else if (scheme == "verlet") c.scheme = Model::Scheme::Verlet;
-    else s.fail("scheme", fmt::format("must be \"position_verlet\" or \"verlet\" (got \"{}\")", scheme));
-    c.verlet_steps = s.integer("verlet_steps", 40, 1, 1000000);
-    if (c.dt_min > c.dt_max) s.fail("dt_min", fmt::format("must be <= time.dt_max (got {} > {})", c.dt_min, c.dt_max));
-    if (c.t_end / c.output_interval > kMaxOutputs)
-      s.fail("output_interval", fmt::format("{} s over end = {} s asks for {:.3g} outputs (at most {:g}); raise it",
-                                            c.output_interval, c.t_end, c.t_end / c.output_interval, kMaxOutputs));
-    s.finish();
-  }
-  {
-    Section s = top.sub("domain");
-    if (s.has("min") || s.has("max")) {
-      c.domain_auto = false;
-      c.domain_min = s.vec2_req("min");
-      c.domain_max = s.vec2_req("max");
-      if (!(c.domain_max[0] > c.domain_min[0] && c.domain_max[1] > c.domain_min[1]))
-        s.fail("max", "domain must have max > min in x and y");
-    }
-    c.periodic_x = s.boolean("periodic_x", false);
-    if (c.periodic_x && c.domain_auto) s.fail_section("periodic_x needs an explicit domain (min, max)");
-    s.finish();
-  }
-  {
-    Section s = top.sub("output");
-    c.snapshots = s.boolean("snapshots", true);
-    c.checkpoint_interval = s.num("checkpoint_interval", -1);
-    if (s.has("checkpoint_interval") && !(c.checkpoint_interval > 0))
-      s.fail("checkpoint_interval", "must be > 0");
-    if (s.has("checkpoint_interval") && c.t_end / c.checkpoint_interval > kMaxOutputs)
-      s.fail("checkpoint_interval", fmt::format("asks for {:.3g} checkpoints (at most {:g}); raise it",
-                                                c.t_end / c.checkpoint_interval, kMaxOutputs));
-    c.picture_times = s.numbers("pictures");
-    c.picture_every = static_cast<int>(s.integer("picture_every", 0, 0, 1000000));
-    c.animation = s.boolean("animation", false);
-    c.zoom = s.numbers("zoom");
-    if (!c.zoom.empty() && (c.zoom.size() != 4 || !(c.zoom[1] > c.zoom[0]) || !(c.zoom[3] > c.zoom[2])))
-      s.fail("zoom", "expected [xmin, xmax, ymin, ymax] with max > min");
-    for (double z : c.zoom)
-      if (std::abs(z) > kMaxCoord) s.fail("zoom", fmt::format("coordinates must lie in [-{:g}, {:g}] m", kMaxCoord, kMaxCoord));
-    s.finish();
-  }
-  {
-    Section s = top.sub("flume");
-    if (s.present()) {
-      c.flume.enabled = true;
-      c.flume.length = s.in_range("length", 18.0, 0.1, 1e4);
-      c.flume.depth = s.in_range("depth", 2.5, 0.01, 1e3);
-      c.flume.wall_height = s.in_range("wall_height", 3.5, 0.01, 1e3);
-      if (c.flume.wall_height <= c.flume.depth) s.fail("wall_height", "must be above the water depth");
-      c.flume.layers = static_cast<int>(s.integer("layers", 3, 1, 10));
-      if (c.carrier_phase() < 0)
-        s.fail_section("a flume needs a carrier phase (the water it is filled with): give one [[phases]] role = \"carrier\"");
-    }
-    s.finish();
-  }
+  s.finish();
+}
+
+/// [[fluid]]: fluid regions (a box or a polygon, each of one phase).
+void read_fluids(Section& top, Case& c) {
   for (auto& s : top.tables("fluid")) {
     c.fluids.push_back(read_region(s, c, true));
     s.finish();
   }
-  for (auto& s : top.tables("walls")) {
-    WallDef w;
-    w.where = s.where();
-    const std::string type = s.str_req("type");
-    w.layers = static_cast<int>(s.integer("layers", 3, 1, 10));
-    if (type == "box") {
-      w.type = WallDef::Type::Box;
-      w.min = s.vec2_req("min");
-      w.max = s.vec2_req("max");
-      if (!(w.max[0] > w.min[0] && w.max[1] > w.min[1])) s.fail("max", "box must have max > min in x and y");
-      w.open_top = s.boolean("open_top", true);
-    } else if (type == "polyline") {
-      w.type = WallDef::Type::Polyline;
-      w.points = s.points("points", 2);
-      w.side = s.str("side", "right");
-      if (w.side != "left" && w.side != "right") s.fail("side", "must be \"left\" or \"right\"");
-    } else if (type == "polygon") {
-      w.type = WallDef::Type::Polygon;
-      w.points = s.points("points", 3);
-    } else {
-      s.fail("type", fmt::format("unknown wall type '{}' (box, polyline, polygon)", type));
-    }
-    s.finish();
-    c.walls.push_back(w);
+}
+
+/// One [[walls]] entry: a box, a polyline or a polygon.
+WallDef read_wall(Section& s) {
+  WallDef w;
+  w.where = s.where();
+  const std::string type = s.str_req("type");
+  w.layers = static_cast<int>(s.integer("layers", 3, 1, 10));
+  if (type == "box") {
+    w.type = WallDef::Type::Box;
+    w.min = s.vec2_req("min");
+    w.max = s.vec2_req("max");
+    if (!(w.max[0] > w.min[0] && w.max[1] > w.min[1])) s.fail("max", "box must have max > min in x and y");
+    w.open_top = s.boolean("open_top", true);
+  } else if (type == "polyline") {
+    w.type = WallDef::Type::Polyline;
+    w.points = s.points("points", 2);
+    w.side = s.str("side", "right");
+    if (w.side != "left" && w.side != "right") s.fail("side", "must be \"left\" or \"right\"");
+  } else if (type == "polygon") {
+    w.type = WallDef::Type::Polygon;
+    w.points = s.points("points", 3);
+  } else {
+    s.fail("type", fmt::format("unknown wall type '{}' (box, polyline, polygon)", type));
   }
-  {
-    Section s = top.sub("wavemaker");
-    if (s.present()) {
-      if (!c.flume.enabled) s.fail_section("[wavemaker] needs a [flume]");
-      c.wavemaker.enabled = true;
-      c.wavemaker.amplitude_deg = s.in_range("amplitude", 0.0, -45.0, 45.0);
-      c.wavemaker.period = s.in_range("period", 2.0, 0.05, 1000.0);
-      c.wavemaker.hinge_x = s.coord("hinge_x", 0.0);
-      c.wavemaker.hinge_y = s.coord("hinge_y", 0.0);
-      c.wavemaker.height = s.in_range("height", c.flume.wall_height, 1e-3, 1e3);
-      c.wavemaker.layers = static_cast<int>(s.integer("layers", c.flume.layers, 1, 10));
-    }
-    s.finish();
+  s.finish();
+  return w;
+}
+
+/// [[walls]]: fixed walls.
+void read_walls(Section& top, Case& c) {
+  for (auto& s : top.tables("walls")) c.walls.push_back(read_wall(s));
+}
+
+/// [wavemaker] (a flume's): the flap wave maker at the flume's left end.
+void read_wavemaker(Section& top, Case& c) {
+  Section s = top.sub("wavemaker");
+  if (s.present()) {
+    require_flume(s, c, "[wavemaker]");
+    WaveMakerDef& w = c.wavemaker;
+    w.enabled = true;
+    w.amplitude_deg = s.in_range("amplitude", 0.0, -45.0, 45.0);
+    w.period = s.in_range("period", 2.0, 0.05, 1000.0);
+    w.hinge_x = s.coord("hinge_x", 0.0);
+    w.hinge_y = s.coord("hinge_y", 0.0);
+    w.height = s.in_range("height", c.flume.wall_height, 1e-3, 1e3);
+    w.layers = static_cast<int>(s.integer("layers", c.flume.layers, 1, 10));
   }
-  {
-    Section s = top.sub("absorber");
-    if (s.present()) {
-      if (!c.flume.enabled) s.fail_section("[absorber] needs a [flume]");
-      c.absorber.enabled = true;
-      c.absorber.x0 = s.coord("x0", c.flume.length - 2.0);
-      c.absorber.x1 = s.coord("x1", c.flume.length);
-      if (!(c.absorber.x1 > c.absorber.x0)) s.fail("x1", "must be > x0");
-      c.absorber.d = s.in_range("d", 0.05, 1e-6, 10.0);
-      c.absorber.n_w = s.in_range("n_w", 0.5, 0.01, 0.99);
-      const double d0 = 0.01, n = c.absorber.n_w;
-      c.absorber.Kp = 1.643e-7 * n * n * n / ((1 - n) * (1 - n)) * std::pow(c.absorber.d / d0, 1.57);  // (25)
-      c.absorber.Cf = 100.0 * std::pow(c.absorber.d * std::sqrt(n / c.absorber.Kp), -1.5);            // (26)
-      c.absorber.Kp = s.positive("Kp", c.absorber.Kp);
-      c.absorber.Cf = s.nonneg("Cf", c.absorber.Cf);
-      const std::string pr = s.str("profile", "uniform");
-      if (pr == "uniform") c.absorber.profile = AbsorberDef::Profile::Uniform;
-      else if (pr == "ramp") c.absorber.profile = AbsorberDef::Profile::Ramp;
-      else s.fail("profile", "must be \"uniform\" or \"ramp\"");
-      c.absorber.ramp_power = s.in_range("ramp_power", 2.0, 0.5, 8.0);
-      c.absorber.scale = s.in_range("scale", 1.0, 1e-6, 1e3);
-    }
-    s.finish();
+  s.finish();
+}
+
+/// [absorber] (a flume's): the porous layer at the flume's right end, its drag from (25)-(26)
+/// unless Kp and Cf are given.
+void read_absorber(Section& top, Case& c) {
+  Section s = top.sub("absorber");
+  if (s.present()) {
+    require_flume(s, c, "[absorber]");
+    AbsorberDef& a = c.absorber;
+    a.enabled = true;
+    a.x0 = s.coord("x0", c.flume.length - 2.0);
+    a.x1 = s.coord("x1", c.flume.length);
+    if (!(a.x1 > a.x0)) s.fail("x1", "must be > x0");
+    a.d = s.in_range("d", 0.05, 1e-6, 10.0);
+    a.n_w = s.in_range("n_w", 0.5, 0.01, 0.99);
+    const double d0 = 0.01, n = a.n_w;
+    a.Kp = 1.643e-7 * n * n * n / ((1 - n) * (1 - n)) * std::pow(a.d / d0, 1.57);  // (25)
+    a.Cf = 100.0 * std::pow(a.d * std::sqrt(n / a.Kp), -1.5);                      // (26)
+    a.Kp = s.positive("Kp", a.Kp);
+    a.Cf = s.nonneg("Cf", a.Cf);
+    const std::string pr = s.str("profile", "uniform");
+    if (pr == "uniform") a.profile = AbsorberDef::Profile::Uniform;
+    else if (pr == "ramp") a.profile = AbsorberDef::Profile::Ramp;
+    else s.fail("profile", "must be \"uniform\" or \"ramp\"");
+    a.ramp_power = s.in_range("ramp_power", 2.0, 0.5, 8.0);
+    a.scale = s.in_range("scale", 1.0, 1e-6, 1e3);
   }
-  {
-    Section s = top.sub("inlet");
-    if (s.present()) {
-      if (!c.flume.enabled) s.fail_section("[inlet] needs a [flume]");
-      c.inlet.enabled = true;
-      const std::string ph = s.str_req("phase");
-      c.inlet.phase = c.phase_index(ph);
-      if (c.inlet.phase < 0) s.fail("phase", fmt::format("phase '{}' is not defined in [[phases]]", ph));
-      c.inlet.x_center = s.coord("x", 8.0);
-      c.inlet.width = s.positive("width", 1.0);
-      c.inlet.speed = s.positive("speed", 0.2);
-      if (c.inlet.speed > kMaxSpeed) s.fail("speed", fmt::format("must be <= {:g} m/s (got {})", kMaxSpeed, c.inlet.speed));
-      c.inlet.duration = s.positive("duration", 2.0);
-      c.inlet.y = s.coord("y", -1);
-      if (c.inlet.x_center - c.inlet.width / 2 < 0 || c.inlet.x_center + c.inlet.width / 2 > c.flume.length)
-        s.fail("x", "the inlet must lie inside the flume");
-    }
-    s.finish();
+  s.finish();
+}
+
+/// [inlet] (a flume's): where and how the oil is let in.
+void read_inlet(Section& top, Case& c) {
+  Section s = top.sub("inlet");
+  if (s.present()) {
+    require_flume(s, c, "[inlet]");
+    InletDef& in = c.inlet;
+    in.enabled = true;
+    const std::string ph = s.str_req("phase");
+    in.phase = c.phase_index(ph);
+    if (in.phase < 0) s.fail("phase", fmt::format("phase '{}' is not defined in [[phases]]", ph));
+    in.x_center = s.coord("x", 8.0);
+    in.width = s.positive("width", 1.0);
+    in.speed = s.positive("speed", 0.2);
+    if (in.speed > kMaxSpeed) s.fail("speed", fmt::format("must be <= {:g} m/s (got {})", kMaxSpeed, in.speed));
+    in.duration = s.positive("duration", 2.0);
+    in.y = s.coord("y", -1);
+    if (in.x_center - in.width / 2 < 0 || in.x_center + in.width / 2 > c.flume.length)
+      s.fail("x", "the inlet must lie inside the flume");
   }
+  s.finish();
+}
+
+/// [[slick]] (a flume's): oil regions present from the start.
+void read_slicks(Section& top, Case& c) {
   for (auto& s : top.tables("slick")) {
-    if (!c.flume.enabled) s.fail_section("[[slick]] needs a [flume]");
+    require_flume(s, c, "[[slick]]");
     c.slicks.push_back(read_region(s, c, true));
     s.finish();
   }
-  {
-    Section s = top.sub("boom");
-    if (s.present()) {
-      if (!c.flume.enabled) s.fail_section("[boom] needs a [flume]");
-      BoomDef& b = c.boom;
-      b.enabled = true;
-      b.x0 = s.coord("x0", 13.0);
-      b.float_width = s.in_range("float_width", 0.30, 1e-3, 100.0);
-      b.float_height = s.in_range("float_height", 0.40, 1e-3, 100.0);
-      b.skirt_length = s.in_range("skirt_length", 0.75, 0.0, 100.0);
-      b.skirt_angle_deg = s.in_range("skirt_angle", 0.0, -80.0, 80.0);
-      b.speed = s.in_range("speed", 0.7, -20.0, 20.0);
-      b.ramp = s.nonneg("ramp", 0.5);
-      b.skirt_thickness = s.in_range("skirt_thickness", 0.02, 1e-4, 10.0);
-      {
-        const std::string rule = s.str("mass_rule", "buoyancy_ratio");
-        if (rule == "buoyancy_ratio") b.mass_rule = BoomDef::MassRule::BuoyancyRatio;
-        else if (rule == "mid_float") b.mass_rule = BoomDef::MassRule::MidFloat;
-        else s.fail("mass_rule", fmt::format("must be \"buoyancy_ratio\" or \"mid_float\" (got \"{}\")", rule));
-      }
-      b.buoyancy_ratio = s.num("buoyancy_ratio", 4.0);
-      if (!(b.buoyancy_ratio > 1.0 && b.buoyancy_ratio <= 1000.0))
-        s.fail("buoyancy_ratio", fmt::format("must be > 1 and at most 1000 (got {}): at B/W = 1 the float carries the "
-                                             "boom only when fully submerged",
-                                             b.buoyancy_ratio));
-      b.speed_ramp = s.in_range("speed_ramp", 0.0, 0.0, 100.0);
-      if (s.has("speed_max")) {
-        if (!(b.speed_ramp > 0)) s.fail("speed_max", "is the speed at which a rising tow ends: it needs boom.speed_ramp > 0");
-        b.speed_max = s.in_range("speed_max", 0.0, 0.0, 20.0);
-        if (b.speed_max < b.speed)
-          s.fail("speed_max", fmt::format("must be at least boom.speed = {} m/s (got {})", b.speed, b.speed_max));
-      }
-      if (b.speed_ramp > 0 && b.speed < 0)
-        s.fail("speed_ramp", fmt::format("a rising tow goes toward -x: it needs boom.speed >= 0 (got {})", b.speed));
-      b.mass = s.num("mass", -1);
-      if (s.has("mass") && !(b.mass > 0)) s.fail("mass", "must be > 0 (kg per metre)");
-      if (s.has("mass") && s.has("buoyancy_ratio"))
-        s.fail("mass", "give boom.mass or boom.buoyancy_ratio, not both");
-      // the still water's surface as the flume is filled (within dx/2 of flume.depth)
-      b.waterline = s.coord("waterline", c.flume.enabled ? cells_along(c.flume.depth, c.dx) * c.dx : c.flume.depth);
-      b.x_end = s.coord("x_end", 3.0);
-      b.free_heave = s.boolean("free_heave", true);
-      b.free_rotation = s.boolean("free_rotation", false);
-      b.heave_offset = s.in_range("heave_offset", 0.0, -10.0, 10.0);
-      b.layers = s.has("layers") ? static_cast<int>(s.integer("layers", 2, 1, 10)) : -1;
-      for (auto& sh : s.tables("shape", 100)) {
-        b.shapes.push_back(sh.points("polygon", 3));
-        sh.finish();
-      }
-      if (b.mass > 0 && b.mass_rule == BoomDef::MassRule::BuoyancyRatio && b.shapes.empty()) {
-        // the float must carry the part of the mass the neutrally buoyant skirt does not
-        const int w = c.carrier_phase();
-        const double rho = w >= 0 ? c.phases[static_cast<std::size_t>(w)].rho0 : 1000.0;
-        const double skirt = rho * b.skirt_length * b.skirt_thickness;
-        // (a mass the float cannot carry is allowed: the boom sinks, a failure by submergence)
-        if (!(b.mass > skirt))
-          s.fail("mass", fmt::format("{} kg/m is no more than the neutrally buoyant skirt's {:.4g} kg/m: the float "
-                                     "would carry nothing and stand out of the water",
-                                     b.mass, skirt));
-      }
-      if (b.x0 - b.float_width < 0 || b.x0 + b.float_width > c.flume.length)
-        s.fail("x0", fmt::format("the boom at x0 = {} lies outside the flume [0, {}]", b.x0, c.flume.length));
-      if (b.x_end < 0 || b.x_end > c.flume.length) s.fail("x_end", "must lie inside the flume");
+}
+
+/// The boom's float and skirt: where it starts, its size, its tow speed and ramp-up.
+void read_boom_body(Section& s, BoomDef& b) {
+  b.x0 = s.coord("x0", 13.0);
+  b.float_width = s.in_range("float_width", 0.30, 1e-3, 100.0);
+  b.float_height = s.in_range("float_height", 0.40, 1e-3, 100.0);
+  b.skirt_length = s.in_range("skirt_length", 0.75, 0.0, 100.0);
+  b.skirt_angle_deg = s.in_range("skirt_angle", 0.0, -80.0, 80.0);
+  b.speed = s.in_range("speed", 0.7, -20.0, 20.0);
+  b.ramp = s.nonneg("ramp", 0.5);
+  b.skirt_thickness = s.in_range("skirt_thickness", 0.02, 1e-4, 10.0);
+}
+
+/// The boom's mass rule and buoyancy-to-weight ratio.
+void read_boom_mass_rule(Section& s, BoomDef& b) {
+  const std::string rule = s.str("mass_rule", "buoyancy_ratio");
+  if (rule == "buoyancy_ratio") b.mass_rule = BoomDef::MassRule::BuoyancyRatio;
+  else if (rule == "mid_float") b.mass_rule = BoomDef::MassRule::MidFloat;
+  else s.fail("mass_rule", fmt::format("must be \"buoyancy_ratio\" or \"mid_float\" (got \"{}\")", rule));
+  b.buoyancy_ratio = s.num("buoyancy_ratio", 4.0);
+  if (!(b.buoyancy_ratio > 1.0 && b.buoyancy_ratio <= 1000.0))
+    s.fail("buoyancy_ratio", fmt::format("must be > 1 and at most 1000 (got {}): at B/W = 1 the float carries the "
+                                         "boom only when fully submerged",
+                                         b.buoyancy_ratio));
+}
+
+/// boom.mass, given instead of boom.buoyancy_ratio.
+void read_boom_mass(Section& s, BoomDef& b) {
+  b.mass = s.num("mass", -1);
+  if (s.has("mass") && !(b.mass > 0)) s.fail("mass", "must be > 0 (kg per metre)");
+  if (s.has("mass") && s.has("buoyancy_ratio")) s.fail("mass", "give boom.mass or boom.buoyancy_ratio, not both");
+}
+
+/// The boom's still waterline, where its tow ends, its freedoms and its particle layers.
+void read_boom_motion(Section& s, const Case& c, BoomDef& b) {
+  // the still water's surface as the flume is filled (within dx/2 of flume.depth)
+  b.waterline = s.coord("waterline", c.flume.enabled ? cells_along(c.flume.depth, c.dx) * c.dx : c.flume.depth);
+  b.x_end = s.coord("x_end", 3.0);
+  b.free_heave = s.boolean("free_heave", true);
+  b.free_rotation = s.boolean("free_rotation", false);
+  b.heave_offset = s.in_range("heave_offset", 0.0, -10.0, 10.0);
+  b.layers = s.has("layers") ? static_cast<int>(s.integer("layers", 2, 1, 10)) : -1;
+}
+
+/// A boom.mass under the buoyancy-ratio rule, without a custom shape, must be more than the
+/// neutrally buoyant skirt's: the float carries the rest.
+void check_boom_mass_above_skirt(Section& s, const Case& c, const BoomDef& b) {
+  if (!(b.mass > 0 && b.mass_rule == BoomDef::MassRule::BuoyancyRatio && b.shapes.empty())) return;
+  const int w = c.carrier_phase();
+  const double rho = w >= 0 ? c.phases[static_cast<std::size_t>(w)].rho0 : 1000.0;
+  const double skirt = rho * b.skirt_length * b.skirt_thickness;
+  // (a mass the float cannot carry is allowed: the boom sinks, a failure by submergence)
+  if (!(b.mass > skirt))
+    s.fail("mass", fmt::format("{} kg/m is no more than the neutrally buoyant skirt's {:.4g} kg/m: the float "
+                               "would carry nothing and stand out of the water",
+                               b.mass, skirt));
+}
+
+/// [boom] (a flume's): the towed boom.
+void read_boom(Section& top, Case& c) {
+  Section s = top.sub("boom");
+  if (s.present()) {
+    require_flume(s, c, "[boom]");
+    BoomDef& b = c.boom;
+    b.enabled = true;
+    read_boom_body(s, b);
+    read_boom_mass_rule(s, b);
+    read_rising_speed(s, "tow", b.speed, b.speed_ramp, b.speed_max);
+    if (b.speed_ramp > 0 && b.speed < 0)
+      s.fail("speed_ramp", fmt::format("a rising tow goes toward -x: it needs boom.speed >= 0 (got {})", b.speed));
+    read_boom_mass(s, b);
+    read_boom_motion(s, c, b);
+    for (auto& sh : s.tables("shape", 100)) {
+      b.shapes.push_back(sh.points("polygon", 3));
+      sh.finish();
     }
-    s.finish();
+    check_boom_mass_above_skirt(s, c, b);
+    if (b.x0 - b.float_width < 0 || b.x0 + b.float_width > c.flume.length)
+      s.fail("x0", fmt::format("the boom at x0 = {} lies outside the flume [0, {}]", b.x0, c.flume.length));
+    if (b.x_end < 0 || b.x_end > c.flume.length) s.fail("x_end", "must lie inside the flume");
   }
-  {
-    Section s = top.sub("failure");
-    c.failure.threshold = s.in_range("threshold", 0.05, 0.0, 1.0);
-    c.failure.transient = s.num("transient", -1);
-    if (s.has("submergence")) c.failure.submergence = s.in_range("submergence", 0.0, 0.0, 100.0);
-    c.failure.submergence_time = s.in_range("submergence_time", 1.0, 0.0, 1e6);
-    c.failure.contact_distance = s.in_range("contact_distance", 0.5, 1e-6, 100.0);
-    c.failure.end_run = s.boolean("end_run", false);
-    s.finish();
+  s.finish();
+}
+
+/// [failure]: when the boom has failed (escape, submergence) and whether that ends the run.
+void read_failure(Section& top, Case& c) {
+  Section s = top.sub("failure");
+  FailureDef& f = c.failure;
+  f.threshold = s.in_range("threshold", 0.05, 0.0, 1.0);
+  f.transient = s.num("transient", -1);
+  if (s.has("submergence")) f.submergence = s.in_range("submergence", 0.0, 0.0, 100.0);
+  f.submergence_time = s.in_range("submergence_time", 1.0, 0.0, 1e6);
+  f.contact_distance = s.in_range("contact_distance", 0.5, 1e-6, 100.0);
+  f.end_run = s.boolean("end_run", false);
+  s.finish();
+}
+
+/// A current flume is a flume, periodic along x: nothing may close it or brake the current, and
+/// its oil sink removes particles.
+void check_current_flume(const Section& s, const Case& c) {
+  if (!c.flume.enabled) s.fail_section("[current] needs a [flume] (the current flume is a periodic flume)");
+  if (c.wavemaker.enabled) s.fail_section("a current flume is periodic: it has no wave maker (remove [wavemaker])");
+  if (c.absorber.enabled) s.fail_section("a current flume is periodic: it has no absorber (remove [absorber])");
+  if (!c.domain_auto || c.periodic_x)
+    s.fail_section("a current flume sets its own periodic domain (remove domain.min, domain.max and domain.periodic_x)");
+  if (c.scheme == Model::Scheme::Verlet)
+    s.fail_section("the oil sink removes particles, which time.scheme = \"verlet\" does not allow; use \"position_verlet\"");
+}
+
+/// [current] (a flume's): the current flume, its target speed, its controller and its oil sink.
+void read_current(Section& top, Case& c) {
+  Section s = top.sub("current");
+  if (s.present()) {
+    check_current_flume(s, c);
+    CurrentDef& k = c.current;
+    k.enabled = true;
+    c.periodic_x = true;
+    k.speed = s.in_range("speed", 0.5, 0.0, 20.0);
+    k.ramp = s.nonneg("ramp", 2.0);
+    read_rising_speed(s, "current", k.speed, k.speed_ramp, k.speed_max);
+    k.gain_p = s.in_range("gain_p", 2.0, 0.0, 1e3);
+    k.gain_i = s.in_range("gain_i", 1.0, 0.0, 1e3);
+    // by default halfway from the boom to the flume's end
+    const double L = c.flume.length;
+    k.sink_x = c.boom.enabled ? c.boom.x0 + 0.5 * (L - c.boom.x0) : -1.0;
+    if (s.has("sink_x")) k.sink_x = s.in_range("sink_x", 0.0, 0.0, L);
+    if (c.boom.enabled && c.boom.speed_ramp > 0 && k.speed_ramp > 0)
+      s.fail("speed_ramp", "a rising current with a rising tow (boom.speed_ramp): give one of them");
   }
-  {
-    Section s = top.sub("current");
-    if (s.present()) {
-      if (!c.flume.enabled) s.fail_section("[current] needs a [flume] (the current flume is a periodic flume)");
-      // the flume is periodic along x: nothing may close it or brake the current
-      if (c.wavemaker.enabled) s.fail_section("a current flume is periodic: it has no wave maker (remove [wavemaker])");
-      if (c.absorber.enabled) s.fail_section("a current flume is periodic: it has no absorber (remove [absorber])");
-      if (!c.domain_auto || c.periodic_x)
-        s.fail_section("a current flume sets its own periodic domain (remove domain.min, domain.max and domain.periodic_x)");
-      if (c.scheme == Model::Scheme::Verlet)
-        s.fail_section("the oil sink removes particles, which time.scheme = \"verlet\" does not allow; use \"position_verlet\"");
-      CurrentDef& k = c.current;
-      k.enabled = true;
-      c.periodic_x = true;
-      k.speed = s.in_range("speed", 0.5, 0.0, 20.0);
-      k.ramp = s.nonneg("ramp", 2.0);
-      k.speed_ramp = s.in_range("speed_ramp", 0.0, 0.0, 100.0);
-      if (s.has("speed_max")) {
-        if (!(k.speed_ramp > 0)) s.fail("speed_max", "is the speed at which a rising current ends: it needs current.speed_ramp > 0");
-        k.speed_max = s.in_range("speed_max", 0.0, 0.0, 20.0);
-        if (k.speed_max < k.speed)
-          s.fail("speed_max", fmt::format("must be at least current.speed = {} m/s (got {})", k.speed, k.speed_max));
-      }
-      k.gain_p = s.in_range("gain_p", 2.0, 0.0, 1e3);
-      k.gain_i = s.in_range("gain_i", 1.0, 0.0, 1e3);
-      // by default halfway from the boom to the flume's end
-      const double L = c.flume.length;
-      k.sink_x = c.boom.enabled ? c.boom.x0 + 0.5 * (L - c.boom.x0) : -1.0;
-      if (s.has("sink_x")) k.sink_x = s.in_range("sink_x", 0.0, 0.0, L);
-      if (c.boom.enabled && c.boom.speed_ramp > 0 && k.speed_ramp > 0)
-        s.fail("speed_ramp", "a rising current with a rising tow (boom.speed_ramp): give one of them");
-    }
-    s.finish();
+  s.finish();
+}
+
+/// One [[gauges]] entry: a pressure, elevation or front gauge, its name not yet taken.
+GaugeDef read_gauge(Section& s, const Case& c) {
+  GaugeDef g;
+  g.name = s.str_req("name");
+  if (g.name.empty() || g.name.find_first_of(",\"\n") != std::string::npos)
+    s.fail("name", "must be non-empty and hold no comma, quote or newline");
+  for (const auto& o : c.gauges)
+    if (o.name == g.name) s.fail("name", fmt::format("gauge '{}' defined twice", g.name));
+  const std::string type = s.str_req("type");
+  if (type == "pressure") {
+    g.type = GaugeDef::Type::Pressure;
+    g.point = s.vec2_req("point");
+  } else if (type == "elevation") {
+    g.type = GaugeDef::Type::Elevation;
+    if (!s.has("x")) s.fail_section(fmt::format("missing required key '{}'", s.key_path("x")));
+    g.x = s.coord("x", 0.0);
+  } else if (type == "front") {
+    g.type = GaugeDef::Type::Front;
+    const std::string ph = s.str_req("phase");
+    g.phase = c.phase_index(ph);
+    if (g.phase < 0) s.fail("phase", fmt::format("phase '{}' is not defined in [[phases]]", ph));
+  } else {
+    s.fail("type", fmt::format("unknown gauge type '{}' (pressure, elevation, front)", type));
   }
-  for (auto& s : top.tables("gauges")) {
-    GaugeDef g;
-    g.name = s.str_req("name");
-    if (g.name.empty() || g.name.find_first_of(",\"\n") != std::string::npos)
-      s.fail("name", "must be non-empty and hold no comma, quote or newline");
-    for (const auto& o : c.gauges)
-      if (o.name == g.name) s.fail("name", fmt::format("gauge '{}' defined twice", g.name));
-    const std::string type = s.str_req("type");
-    if (type == "pressure") {
-      g.type = GaugeDef::Type::Pressure;
-      g.point = s.vec2_req("point");
-    } else if (type == "elevation") {
-      g.type = GaugeDef::Type::Elevation;
-      if (!s.has("x")) s.fail_section(fmt::format("missing required key '{}'", s.key_path("x")));
-      g.x = s.coord("x", 0.0);
-    } else if (type == "front") {
-      g.type = GaugeDef::Type::Front;
-      const std::string ph = s.str_req("phase");
-      g.phase = c.phase_index(ph);
-      if (g.phase < 0) s.fail("phase", fmt::format("phase '{}' is not defined in [[phases]]", ph));
-    } else {
-      s.fail("type", fmt::format("unknown gauge type '{}' (pressure, elevation, front)", type));
-    }
-    s.finish();
-    c.gauges.push_back(g);
-  }
+  s.finish();
+  return g;
+}
+
+/// [[gauges]]: the gauges.
+void read_gauges(Section& top, Case& c) {
+  for (auto& s : top.tables("gauges")) c.gauges.push_back(read_gauge(s, c));
+}
+
+/// After every section is read: no unknown section is left, and the case has some fluid.
+void check_whole_case(const Section& top, const Case& c) {
   top.finish();
-  if (c.fluids.empty() && !c.flume.enabled)
-    top.fail_section("no fluid: add a [[fluid]] region or a [flume]");
+  if (c.fluids.empty() && !c.flume.enabled) top.fail_section("no fluid: add a [[fluid]] region or a [flume]");
+}
+
+Case build(const toml::table& root, const std::string& file) {
+  Case c;
+  c.file = file;
+  Section top(&root, file, "", nullptr);
+  // in this order: a reader uses what those before it read (the phases, the time, the domain,
+  // the flume, the sections of the flume, the boom), and the first error found is the one told
+  read_case_info(top, c);
+  read_resolution(top, c);
+  read_kernel(top, c);
+  read_phases(top, c);
+  read_numerics(top, c);
+  read_physics(top, c);
+  read_time(top, c);
+  read_domain(top, c);
+  read_output(top, c);
+  read_flume(top, c);
+  read_fluids(top, c);
+  read_walls(top, c);
+  read_wavemaker(top, c);
+  read_absorber(top, c);
+  read_inlet(top, c);
+  read_slicks(top, c);
+  read_boom(top, c);
+  read_failure(top, c);
+  read_current(top, c);
+  read_gauges(top, c);
+  check_whole_case(top, c);
   if (c.output_interval > c.t_end) c.output_interval = c.t_end;
   return c;
 }
