@@ -8,6 +8,8 @@
 #include "flume/oil.hpp"
 #include "flume/simulation.hpp"
 
+#include "test_util.hpp"
+
 using namespace boomsph;
 
 namespace {
@@ -16,19 +18,12 @@ namespace {
 // x0 - float_width / 2 = 1.85 m.
 Case contact_case(const std::string& sources, const std::string& failure_keys = "",
                   const std::vector<std::string>& extra = {}) {
-  return parse_case(fmt::format(R"toml(
+  return parse_case(fmt::format(fmt::runtime(R"toml(
 [case]
 name = "contact"
 [resolution]
 dx = 0.05
-[[phases]]
-name = "water"
-rho0 = 1000.0
-nu = 1.0e-6
-[[phases]]
-name = "oil"
-rho0 = 850.0
-nu = 3.32e-6
+)toml" + tu::kWaterAndLightOil + R"toml(
 [time]
 end = 1.0
 [flume]
@@ -43,7 +38,7 @@ skirt_length = 0.2
 [failure]
 {}
 {}
-)toml",
+)toml"),
                                 failure_keys, sources),
                     "contact.toml", extra);
 }
