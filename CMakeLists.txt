@@ -128,9 +128,7 @@ target_link_libraries(boomsph_tests PRIVATE boomsph_post GTest::gtest GTest::gte
 target_compile_definitions(boomsph_tests PRIVATE BOOMSPH_EXE="$<TARGET_FILE:boomsph>"
   BOOMSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(boomsph_tests boomsph)
-boomsph_add_gtests(boomsph_tests TIMEOUT 900
-  # the mean speed strays 2.04% from the target against its 2% bound since the physical boom
-  KNOWN_FAILURES CurrentFlume.ReachesItsTargetMeanSpeed)
+boomsph_add_gtests(boomsph_tests TIMEOUT 900)
 
 # Validation against theory and experiment: whole runs of cases/validation at CI resolution.
 # Labelled "slow": the sanitizer preset leaves them out.

@@ -55,13 +55,10 @@ TEST(CurrentFlume, IsPeriodicWithABottomAndNoEndWalls) {
 }
 
 // The water starts at rest; the target rises to 0.3 m/s over 0.5 s. With the default gains
-// (2 /s, 1 /s^2) the water's mean x-velocity is within 2% of the target from t = 2 s to 3 s (the
-// boom, which blocks two thirds of this flume's depth, drags it back by about 0.04 m/s^2, which
-// the integral term takes a second or two to supply).
-// Fails since the physical boom (a lighter boom that heaves more in this 0.6 m deep flume at
-// dx = 0.1): the speed strays from the target by 2.04% at worst in the last second, against the
-// 2% of docs/model.md §3.10 (its mean over that second is 0.7% low). A known failure: CI runs it expecting it to fail
-// (CMakeLists.txt, KNOWN_FAILURES).
+// (2 /s, 1 /s^2) the water's mean x-velocity is within 2% of the target from t = 2 s to 3 s
+// (docs/model.md §3.10). The boom, which blocks two thirds of this flume's depth, drags the water
+// back by about 0.04 m/s^2; its drag is fed forward, so the controller's terms make up only the
+// bed's (without that, the mean strayed by 2.04%).
 TEST(CurrentFlume, ReachesItsTargetMeanSpeed) {
   Simulation sim(tiny());
   while (sim.time() < 0.25) sim.step();

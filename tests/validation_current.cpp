@@ -63,7 +63,7 @@ TEST(Current, StopAndResumeIsBitIdentical) {
   EXPECT_GT(s["oil_removed"].get<double>(), 0.0);
   EXPECT_LT(s["oil_mass_error"].get<double>(), 1e-12);
   EXPECT_NEAR(s["current_target"].get<double>(), 0.3, 1e-12);
-  // how closely the speed follows the target is CurrentFlume.ReachesItsTargetMeanSpeed's (a known failure)
+  // how closely the speed follows the target is CurrentFlume.ReachesItsTargetMeanSpeed's
   EXPECT_NEAR(s["current_speed"].get<double>(), 0.3, 0.1 * 0.3);
   EXPECT_TRUE(s["tow_complete"].is_null()) << "a boom held in place has no tow";
   for (const char* k : {"failed", "failure_mode", "failure_time", "verdict"}) EXPECT_TRUE(s.contains(k)) << k;

@@ -8,7 +8,8 @@ namespace {
 constexpr std::uint8_t kFluid = static_cast<std::uint8_t>(Kind::Fluid);
 }
 
-Current::Current(const CurrentDef& def, int carrier) : def_(def), carrier_(carrier) {
+Current::Current(const CurrentDef& def, int carrier, const RigidBody* held)
+    : def_(def), carrier_(carrier), held_(held) {
   ramp_.base = def.speed;
   ramp_.startup = def.ramp;
   ramp_.rate = def.speed_ramp;
@@ -18,18 +19,24 @@ Current::Current(const CurrentDef& def, int carrier) : def_(def), carrier_(carri
 void Current::forces(System& S) {
   Particles& P = S.P;
   const std::size_t n = P.size();
-  double m = 0, mu = 0;
+  double m = 0, mu = 0, m_fluid = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (P.kind[i] == kFluid && P.phase[i] == carrier_) {
-      m += P.mass[i];
-      mu += P.mass[i] * P.vx[i];
+    if (P.kind[i] == kFluid) {
+      m_fluid += P.mass[i];
+      if (P.phase[i] == carrier_) {
+        m += P.mass[i];
+        mu += P.mass[i] * P.vx[i];
+      }
     }
   mean_ = m > 0 ? mu / m : 0.0;
-  // the target's own rate of change (feed-forward), and proportional and integral terms on the
-  // speed error now; the integral by the step that led here (S.dt is 0 before the first step)
+  // fed forward: the target's own rate of change, and the momentum the held boom takes from the
+  // fluid (its x-force at the last step, spread over all the fluid the acceleration drives);
+  // then proportional and integral terms on the speed error now, the integral by the step that
+  // led here (S.dt is 0 before the first step)
+  const double drag = held_ && m_fluid > 0 ? held_->fx / m_fluid : 0.0;
   const double e = target(S.t) - mean_;
   integral_ += def_.gain_i * e * S.dt;
-  accel_ = ramp_.slope(S.t, t_rise_) + def_.gain_p * e + integral_;
+  accel_ = ramp_.slope(S.t, t_rise_) + drag + def_.gain_p * e + integral_;
   const double a = accel_;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)

@@ -2,13 +2,14 @@
 // The current flume (docs/case-format.md, [current]; docs/model.md §3.10): the boom held in a
 // steady current, as in a laboratory flume. The flume is periodic along x; a uniform
 // x-acceleration on every fluid particle drives the water, set each step by a proportional-integral
-// controller (with the target's own rate of change fed forward) so that the water's mean
-// x-velocity follows the target speed; and a sink downstream
+// controller (with the target's own rate of change and the held boom's drag fed forward) so that
+// the water's mean x-velocity follows the target speed; and a sink downstream
 // of the boom takes out the oil that reaches it, so that it does not come round the flume.
 #include <cstdint>
 #include <vector>
 
 #include "core/component.hpp"
+#include "core/rigid_body.hpp"
 #include "flume/case.hpp"
 #include "flume/speed_ramp.hpp"
 
@@ -16,8 +17,9 @@ namespace boomsph {
 
 class Current : public Component {
 public:
-  /// carrier: the water's phase, whose mean velocity is controlled.
-  Current(const CurrentDef& def, int carrier);
+  /// carrier: the water's phase, whose mean velocity is controlled; held: the body the current
+  /// flows against (the boom), whose drag is fed forward, or null.
+  Current(const CurrentDef& def, int carrier, const RigidBody* held = nullptr);
   const char* name() const override { return "current"; }
   /// Measure the water's mean x-velocity (mass-weighted, in particle order, so the same on any
   /// thread count), update the controller and add its acceleration to every fluid particle.
@@ -38,6 +40,7 @@ public:
 private:
   CurrentDef def_;
   int carrier_;
+  const RigidBody* held_;
   SpeedRamp ramp_;
   double integral_ = 0;  // the integral term (m/s^2)
   double accel_ = 0, mean_ = 0;

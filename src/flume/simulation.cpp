@@ -449,7 +449,7 @@ Simulation::Simulation(const Case& c) : case_(c), oil_x_source_min_(oil_source_x
   }
   if (case_.absorber.enabled) sys_->add(std::make_unique<Absorber>(case_.absorber));
   if (case_.current.enabled) {
-    auto cur = std::make_unique<Current>(case_.current, case_.carrier_phase());
+    auto cur = std::make_unique<Current>(case_.current, case_.carrier_phase(), boom_);
     current_ = cur.get();
     sys_->add(std::move(cur));
     if (case_.current.sink_x >= 0) {
