@@ -6,6 +6,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -15,10 +16,12 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "core/errors.hpp"
 #include "flume/current.hpp"
 #include "flume/oil.hpp"
+#include "flume/oil_fields.hpp"
 #include "flume/simulation.hpp"
 #include "io/case_file.hpp"
 #include "io/checkpoint.hpp"
@@ -41,6 +44,10 @@ std::atomic<int> g_signal{0};
 extern "C" void on_signal(int s) { g_signal.store(s); }
 
 // ---------- one output ----------
+constexpr std::size_t kSlickColumns = 6;
+constexpr const char* kSlickKeys[kSlickColumns] = {"slick_head_thickness", "slick_head_x", "slick_length",
+                                                   "slick_face_thickness", "oil_below_tip", "slick_head_resolved"};
+
 std::string csv_header(const Case& c, bool flume) {
   std::string h = "t";
   for (const auto& g : c.gauges) {
@@ -53,6 +60,8 @@ std::string csv_header(const Case& c, bool flume) {
          "boom_vy,boom_fx,boom_fy,boom_fx_mean,boom_fy_mean";
   if (flume && c.boom.speed_ramp > 0) h += ",boom_speed";
   if (c.current.enabled) h += ",current_target,current_speed,current_accel,oil_removed";
+  // the slick's measures (flume/oil_fields.hpp), the row's last kSlickColumns fields
+  if (flume) h += ",slick_head_thickness,slick_head_x,slick_length,slick_face_thickness,oil_below_tip,slick_head_resolved";
   return h;
 }
 
@@ -108,6 +117,11 @@ std::string csv_row(const Simulation& sim, const OilTracker& oil, Vec2 mean_forc
   if (const Current* k = sim.current())
     row += fmt::format(",{},{},{},{}", fmtnum(k->target(sim.time())), fmtnum(k->mean_speed()), fmtnum(k->acceleration()),
                        fmtnum(sim.oil_removed_volume()));
+  if (oil.active()) {
+    const SlickMeasures m = slick_measures(sim);
+    row += fmt::format(",{},{},{},{},{},{}", fmtnum(m.head_thickness), fmtnum(m.head_x), fmtnum(m.length),
+                       fmtnum(m.face_thickness), fmtnum(m.below_tip), m.head_resolved ? 1 : 0);
+  }
   return row;
 }
 
@@ -115,6 +129,32 @@ void write_csv(const std::string& dir, const Case& c, bool flume, const std::vec
   std::string s = csv_header(c, flume) + "\n";
   for (const auto& r : rows) s += r + "\n";
   write_file_atomic(dir + "/timeseries.csv", s);
+}
+
+/// summary.json's slick measures: the means of the rows' slick columns (their last kSlickColumns
+/// fields, NaN left out) over the rows of the last `window` seconds up to t_now, read back from the
+/// rows so that a resumed run averages over its whole window; null where no row has a value.
+/// slick_head_resolved: the mean head thickness is at least the kernel's support 2h.
+void add_slick_means(json& j, const std::vector<std::string>& rows, double t_now, double window, double support) {
+  std::array<double, kSlickColumns> sum{};
+  std::array<int, kSlickColumns> n{};
+  for (const auto& r : rows) {
+    std::vector<std::string_view> f;
+    for (std::size_t a = 0, b; a <= r.size(); a = b + 1) {
+      b = r.find(',', a);
+      if (b == std::string::npos) b = r.size();
+      f.emplace_back(r.data() + a, b - a);
+    }
+    if (f.size() < kSlickColumns + 1) continue;
+    const double t = std::strtod(std::string(f[0]).c_str(), nullptr);
+    if (!(t >= t_now - window - 1e-9 * std::max(1.0, window))) continue;
+    for (std::size_t k = 0; k < kSlickColumns; ++k) {
+      const double v = std::strtod(std::string(f[f.size() - kSlickColumns + k]).c_str(), nullptr);
+      if (std::isfinite(v)) sum[k] += v, ++n[k];
+    }
+  }
+  for (std::size_t k = 0; k + 1 < kSlickColumns; ++k) j[kSlickKeys[k]] = n[k] > 0 ? json(sum[k] / n[k]) : json(nullptr);
+  j["slick_head_resolved"] = n[0] > 0 ? json(sum[0] / n[0] >= support) : json(nullptr);
 }
 
 /// The run's verdict as it stands; a run that has not finished has none.
@@ -170,6 +210,7 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
     for (int k = 0; k < kFailureModes; ++k)
       mv[failure_mode_name(static_cast<FailureMode>(k))] = oil.mode_volume()[static_cast<std::size_t>(k)];
     j["escaped_volume_by_mode"] = mv;
+    add_slick_means(j, st.csv_rows, sim.time(), c.failure.window, sim.kernel().support());
     // the speed of the water past the boom the case imposed (tow plus current) when it failed and
     // at the end: with a rising speed (boom.speed_ramp, current.speed_ramp), the speed it failed at
     j["failure_speed"] = oil.failed() ? json(sim.imposed_speed(oil.failure_time())) : json(nullptr);

@@ -44,6 +44,7 @@ const std::map<std::string, std::string> kExpected = {
     {"boom_mass_below_skirt", "boom.mass"},
     {"boom_bad_mass_rule", "boom.mass_rule"},
     {"failure_contact_distance_zero", "failure.contact_distance"},
+    {"measure_cell_zero", "measure.cell"},
     {"box_max_below_min", "fluid[0].max"},
     {"cfl_out_of_range", "time.cfl"},
     {"bad_time_scheme", "time.scheme"},

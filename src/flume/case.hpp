@@ -117,6 +117,13 @@ struct FailureDef {
   double contact_distance = 0.5;  // the boom meets the oil when an oil particle is this close in
                                   // front of its face (m): the transient starts then
   bool end_run = false;           // the run ends when the boom fails
+  double window = 1.0;            // s: summary.json's slick measures are means over the run's last window
+};
+
+/// The measurement grid (docs/case-format.md, [measure]): the oil's fields (flume/oil_fields.hpp)
+/// on square cells of this side, in metres, whatever dx.
+struct MeasureDef {
+  double cell = 0.01;
 };
 
 /// The current flume (docs/case-format.md, [current]): a periodic flume whose water a uniform
@@ -165,6 +172,7 @@ struct Case : Model {
   BoomDef boom;
   FailureDef failure;
   CurrentDef current;
+  MeasureDef measure;
 
   /// The flume's length: flume.length, or for a current flume (periodic) the nearest whole number
   /// of particle spacings, so that the water and the bottom repeat across the seam.

@@ -759,6 +759,14 @@ void read_failure(Section& top, Case& c) {
   f.submergence_time = s.in_range("submergence_time", 1.0, 0.0, 1e6);
   f.contact_distance = s.in_range("contact_distance", 0.5, 1e-6, 100.0);
   f.end_run = s.boolean("end_run", false);
+  f.window = s.in_range("window", 1.0, 1e-6, 1e6);
+  s.finish();
+}
+
+/// [measure]: the measurement grid of the oil's fields, its cells in metres (not tied to dx).
+void read_measure(Section& top, Case& c) {
+  Section s = top.sub("measure");
+  c.measure.cell = s.in_range("cell", 0.01, 1e-3, 1.0);
   s.finish();
 }
 
@@ -860,6 +868,7 @@ Case build(const toml::table& root, const std::string& file) {
   read_slicks(top, c);
   read_boom(top, c);
   read_failure(top, c);
+  read_measure(top, c);
   read_current(top, c);
   read_gauges(top, c);
   check_whole_case(top, c);

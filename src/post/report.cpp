@@ -162,6 +162,12 @@ const std::map<std::string, std::string>& summary_labels() {
       {"current_accel", "Current: driving acceleration at the end (m/s²)"},
       {"oil_removed", "Oil taken out downstream (m² per m)"},
       {"oil_removed_particles", "Oil particles taken out downstream"},
+      {"slick_head_thickness", "Slick: headwave thickness, mean over failure.window (m)"},
+      {"slick_head_x", "Slick: nose x, mean over failure.window (m)"},
+      {"slick_length", "Slick: length, nose to the boom's face, mean over failure.window (m)"},
+      {"slick_face_thickness", "Slick: thickness at the boom's face, mean over failure.window (m)"},
+      {"oil_below_tip", "Slick: oil below the skirt tip, mean over failure.window (m² per m)"},
+      {"slick_head_resolved", "Slick: headwave resolved (at least 2h thick)"},
   };
   return m;
 }
@@ -482,6 +488,8 @@ void write_run_report(const std::string& dir, const std::vector<std::string>& ex
       const auto it = labels.find(k);
       std::string val = json_value_html(summary[k]);
       if (k == "oil_escaped_fraction" && summary[k].is_number()) val = pct(summary[k].get<double>());
+      if (k == "slick_head_resolved" && summary[k].is_boolean())
+        val = summary[k].get<bool>() ? "yes" : "no: the headwave is thinner than 2h, below what the kernel resolves";
       if (k == "failure_mode") {
         const auto m = jstrings(summary, "failure_mode");
         val = m.empty() ? "(none)" : html_escape(failure_mode_words(m));
