@@ -22,7 +22,8 @@ import tempfile
 
 KNOWN = {"t", "step", "dt", "kinetic_energy", "fluid_particles", "oil_released", "oil_not_released",
          "oil_contained", "oil_escaped", "oil_escaped_fraction", "oil_mass_error", "boom_x", "boom_y",
-         "boom_vy", "boom_fx", "boom_fy"}
+         "boom_vy", "boom_fx", "boom_fy", "slick_head_thickness", "slick_head_x", "slick_length",
+         "slick_face_thickness", "oil_below_tip", "slick_head_resolved"}
 
 
 def read_csv(path):
@@ -145,6 +146,32 @@ def plot(a):
         ax.grid(alpha=0.3)
         fig.tight_layout()
         save(fig, "oil.png", "Escaped oil fraction and oil volumes")
+
+    # the slick's thickness from the oil's fields (docs/model.md §4.7)
+    if "slick_head_thickness" in cols:
+        fig, axs = plt.subplots(2, 1, figsize=(9, 5.6), sharex=True)
+        ax = axs[0]
+        head = col("slick_head_thickness")
+        ax.plot(t, head, color="#0072b2", lw=1.6, label="headwave")
+        ax.plot(t, col("slick_face_thickness"), color="#d55e00", lw=1.4, label="at the boom's face")
+        unres = col("slick_head_resolved") < 0.5
+        if unres.any():
+            ax.plot(t[unres], head[unres], "o", ms=3, color="#999999", label="headwave thinner than 2h (unresolved)")
+        h = summary.get("h")
+        if isinstance(h, (int, float)):
+            ax.axhline(2 * h, color="k", ls=":", lw=1, label=f"2h = {2 * h:.3g} m")
+        ax.set_ylabel("oil thickness (m)")
+        ax.set_title(f"{name}: the slick's thickness")
+        ax.legend(loc="best", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax = axs[1]
+        ax.plot(t, col("slick_length"), color="#009e73", lw=1.5, label="slick length, nose to face (m)")
+        ax.plot(t, col("oil_below_tip"), color="#cc79a7", lw=1.5, label="oil below the skirt tip (m² per m)")
+        ax.set_xlabel("t (s)")
+        ax.legend(loc="best", fontsize=9)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        save(fig, "thickness.png", "The slick's headwave and face thickness, length and oil below the skirt tip")
 
     # boom
     if "boom_y" in cols:
