@@ -622,6 +622,10 @@ Data make_data() {
   build_list(D, 1.1 * K.support(), true, D.hoff, D.hidx);
   build_list(D, 1.1 * K.support(), false, D.foff, D.fidx);
   reference(D, K);
+  std::fprintf(stderr,
+               "bench_pair_layout: %zu particles, %d columns, %ld pairs within the support (each once), list entries "
+               "a particle: half %.2f, full %.2f\n",
+               D.n, D.ncol, D.pairs_unordered, double(D.hoff[D.n]) / double(D.n), double(D.foff[D.n]) / double(D.n));
   return D;
 }
 
