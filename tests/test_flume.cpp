@@ -398,13 +398,9 @@ skirt_length = 0.3
   EXPECT_LT(boom_meets_pouring_inlet(c), 0);
   c.inlet.duration = 2.0;
   EXPECT_NEAR(boom_meets_pouring_inlet(c), 0.25 + 1.25 / 1.2, 2e-3);
-  // a tow that ends before the inlet never reaches it, nor does a run that ends first
+  // a tow that ends before the inlet never reaches it
   c.boom.x_end = 5.0;
   EXPECT_LT(boom_meets_pouring_inlet(c), 0);
-  c.boom.x_end = 1.0;
-  c.t_end = 1.2;
-  EXPECT_LT(boom_meets_pouring_inlet(c), 0);
-  c.t_end = 3.0;
   // a skirt raked 30 degrees forward: its tip 0.3 sin 30 = 0.15 m ahead of the centre, with half
   // the skirt's 0.02 m thickness, leads the float's face (0.15 m) by 0.01 m: it arrives sooner
   c.boom.x_end = 1.0;

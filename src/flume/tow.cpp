@@ -39,11 +39,9 @@ double boom_meets_pouring_inlet(const Case& c) {
   // below it for a tow toward -x (a rising one too), at or above it for one toward +x; a held
   // boom stays at x0
   const bool toward_minus = b.speed > 0 || b.speed_ramp > 0, toward_plus = b.speed < 0;
-  // up to the inlet's last pour or the run's end, whichever comes first
-  const double t_last = std::min(c.inlet.duration, c.t_end);
   const int n = 2000;
   for (int k = 0; k <= n; ++k) {
-    const double t = t_last * k / n;
+    const double t = c.inlet.duration * k / n;
     const double x = b.x0 - ramp.base_distance(t);
     if (x + hi + c.dx >= in_lo && x + lo - c.dx <= in_hi) return t;
     if ((toward_minus && x <= b.x_end) || (toward_plus && x >= b.x_end)) break;

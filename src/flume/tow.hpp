@@ -18,9 +18,9 @@ SpeedRamp tow_ramp(const BoomDef& b);
 std::pair<double, double> boom_x_extent(const BoomDef& b);
 
 /// The first time at which the towed boom (its extent widened by dx on each side) reaches the
-/// inlet's zone while the inlet still pours (t <= inlet.duration) and the run goes on
-/// (t <= time.end), the tow taken at its speed before any rise and ending at boom.x_end; negative
-/// if it never does (or the case has no boom or no inlet).
+/// inlet's zone while the inlet still pours (t <= inlet.duration), the tow taken at its speed
+/// before any rise and ending at boom.x_end; negative if it never does (or the case has no boom
+/// or no inlet).
 double boom_meets_pouring_inlet(const Case& c);
 
 }  // namespace boomsph
