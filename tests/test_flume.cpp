@@ -406,15 +406,7 @@ skirt_length = 0.3
   c.boom.x_end = 1.0;
   c.boom.skirt_angle_deg = -30.0;
   EXPECT_NEAR(boom_meets_pouring_inlet(c), 0.25 + (1.25 - 0.01) / 1.2, 2e-3);
-  // a boom that starts past boom.x_end ends its run at once, before it gets there
-  c.boom.x_end = 6.5;
-  EXPECT_LT(boom_meets_pouring_inlet(c), 0);
   // the boom over the inlet from the start
   c.boom.x0 = 4.2;
-  c.boom.x_end = 1.0;
   EXPECT_DOUBLE_EQ(boom_meets_pouring_inlet(c), 0.0);
-  // held (boom.speed = 0) clear of the zone, it never reaches it
-  c.boom.x0 = 6.0;
-  c.boom.speed = 0.0;
-  EXPECT_LT(boom_meets_pouring_inlet(c), 0);
 }

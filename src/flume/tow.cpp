@@ -35,16 +35,14 @@ double boom_meets_pouring_inlet(const Case& c) {
   const SpeedRamp ramp = tow_ramp(b);
   const auto [lo, hi] = boom_x_extent(b);
   const double in_lo = c.inlet.x_center - 0.5 * c.inlet.width, in_hi = c.inlet.x_center + 0.5 * c.inlet.width;
-  // the run ends once the centre has reached x_end, as boom_reached_end (flume/oil.hpp) says: at or
-  // below it for a tow toward -x (a rising one too), at or above it for one toward +x; a held
-  // boom stays at x0
-  const bool toward_minus = b.speed > 0 || b.speed_ramp > 0, toward_plus = b.speed < 0;
+  // the tow moves the centre from x0 toward x_end and stops there
+  const double x_stop = b.x_end;
   const int n = 2000;
   for (int k = 0; k <= n; ++k) {
     const double t = c.inlet.duration * k / n;
-    const double x = b.x0 - ramp.base_distance(t);
+    double x = b.x0 - ramp.base_distance(t);
+    x = b.x0 >= x_stop ? std::max(x, x_stop) : std::min(x, x_stop);
     if (x + hi + c.dx >= in_lo && x + lo - c.dx <= in_hi) return t;
-    if ((toward_minus && x <= b.x_end) || (toward_plus && x >= b.x_end)) break;
   }
   return -1;
 }
