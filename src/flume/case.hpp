@@ -118,6 +118,12 @@ struct FailureDef {
                                   // front of its face (m): the transient starts then
   bool end_run = false;           // the run ends when the boom fails
   double window = 1.0;            // s: summary.json's slick measures are means over the run's last window
+  /// The verdict's rule (docs/model.md §4): "loss_rate", the net oil loss rate across the boom's
+  /// trailing plane against first_loss_rate and gross_loss_rate; or "escaped_fraction", the
+  /// escaped fraction of the released oil against threshold.
+  enum class Rule { LossRate, EscapedFraction } rule = Rule::LossRate;
+  double first_loss_rate = 0.002;  // m^2/s (per metre of boom): first loss above it for a window
+  double gross_loss_rate = 0.02;   // m^2/s: gross loss above it for a window
 };
 
 /// The measurement grid (docs/case-format.md, [measure]): the oil's fields (flume/oil_fields.hpp)

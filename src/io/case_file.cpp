@@ -746,6 +746,14 @@ void read_failure(Section& top, Case& c) {
   f.contact_distance = s.in_range("contact_distance", 0.5, 1e-6, 100.0);
   f.end_run = s.boolean("end_run", false);
   f.window = s.in_range("window", 1.0, 1e-6, 1e6);
+  const std::string rule = s.str("rule", "loss_rate");
+  if (rule == "loss_rate") f.rule = FailureDef::Rule::LossRate;
+  else if (rule == "escaped_fraction") f.rule = FailureDef::Rule::EscapedFraction;
+  else s.fail("rule", fmt::format("must be \"loss_rate\" or \"escaped_fraction\" (got \"{}\")", rule));
+  f.first_loss_rate = s.in_range("first_loss_rate", 0.002, 0.0, 100.0);
+  f.gross_loss_rate = s.in_range("gross_loss_rate", 0.02, 0.0, 100.0);
+  if (f.gross_loss_rate < f.first_loss_rate)
+    s.fail("gross_loss_rate", fmt::format("must be at least failure.first_loss_rate ({})", f.first_loss_rate));
   s.finish();
 }
 
