@@ -60,6 +60,9 @@ std::string csv_header(const Case& c, bool flume) {
          "boom_vy,boom_fx,boom_fy,boom_fx_mean,boom_fy_mean";
   if (flume && c.boom.speed_ramp > 0) h += ",boom_speed";
   if (c.current.enabled) h += ",current_target,current_speed,current_accel,oil_removed";
+  // the loss across the boom's trailing plane (flume/oil_loss.hpp): rates over failure.window, the
+  // cumulative net volume, and the verdict as it stands by the case's rule (1: failed)
+  if (flume) h += ",oil_loss_rate,oil_loss_rate_under,oil_loss_rate_over,oil_lost_volume,failed";
   // the slick's measures (flume/oil_fields.hpp), the row's last kSlickColumns fields
   if (flume) h += ",slick_head_thickness,slick_head_x,slick_length,slick_face_thickness,oil_below_tip,slick_head_resolved";
   return h;
@@ -117,6 +120,11 @@ std::string csv_row(const Simulation& sim, const OilTracker& oil, Vec2 mean_forc
   if (const Current* k = sim.current())
     row += fmt::format(",{},{},{},{}", fmtnum(k->target(sim.time())), fmtnum(k->mean_speed()), fmtnum(k->acceleration()),
                        fmtnum(sim.oil_removed_volume()));
+  if (oil.active()) {
+    const PlaneFlux r = oil.loss().rate();
+    row += fmt::format(",{},{},{},{},{}", fmtnum(r.net()), fmtnum(r.under), fmtnum(r.over), fmtnum(oil.loss().lost()),
+                       oil.failed() ? 1 : 0);
+  }
   if (oil.active()) {
     const SlickMeasures m = slick_measures(sim);
     row += fmt::format(",{},{},{},{},{},{}", fmtnum(m.head_thickness), fmtnum(m.head_x), fmtnum(m.length),
@@ -200,6 +208,29 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
     // "failed", "held" or "no_verdict" (no verdict also while the run has not finished)
     j["verdict"] = verdict_key(v.kind);
     j["failed"] = oil.failed();
+    // the rule the verdict is by (failure.rule), and the loss across the boom's trailing plane
+    j["failure_rule"] = v.rule;
+    j["first_loss_rate"] = c.failure.first_loss_rate;
+    j["gross_loss_rate"] = c.failure.gross_loss_rate;
+    j["failure_window"] = c.failure.window;
+    j["first_loss_time"] = oil.first_loss_time() >= 0 ? json(oil.first_loss_time()) : json(nullptr);
+    j["gross_loss_time"] = oil.gross_loss_time() >= 0 ? json(oil.gross_loss_time()) : json(nullptr);
+    {
+      const PlaneFlux r = oil.loss().rate();
+      j["oil_loss_rate"] = r.net();
+      j["oil_loss_rate_under"] = r.under;
+      j["oil_loss_rate_over"] = r.over;
+      j["oil_loss_rate_max"] = oil.t_contact() >= 0 ? json(oil.max_loss_rate()) : json(nullptr);
+      j["oil_lost_volume"] = oil.loss().lost();
+      j["oil_lost_volume_under"] = oil.loss().lost_under();
+      j["oil_lost_volume_over"] = oil.loss().lost_over();
+      // the smallest mean rate a window resolves: one particle's volume crossing in it
+      j["loss_rate_resolution"] = c.dx * c.dx / c.failure.window;
+      json lv;
+      for (int k = 0; k < kFailureModes; ++k)
+        lv[failure_mode_name(static_cast<FailureMode>(k))] = oil.loss_mode_volume()[static_cast<std::size_t>(k)];
+      j["lost_volume_by_mode"] = lv;
+    }
     j["failure_mode"] = oil.modes();
     j["failure_time"] = oil.failed() ? json(oil.failure_time()) : json(nullptr);
     j["boom_submerged"] = oil.submerged();
@@ -385,6 +416,11 @@ int run_case(const RunOptions& opt) {
     rj["overrides"] = opt.overrides;
     rj["version"] = version();
     rj["case_name"] = c.name;
+    // the verdict's rule, for a run that ends without summary.json (an unstable run)
+    rj["failure_rule"] = c.failure.rule == FailureDef::Rule::LossRate ? "loss_rate" : "escaped_fraction";
+    rj["first_loss_rate"] = c.failure.first_loss_rate;
+    rj["gross_loss_rate"] = c.failure.gross_loss_rate;
+    rj["failure_window"] = c.failure.window;
     write_file_atomic(opt.out_dir + "/run.json", rj.dump(2) + "\n");
     const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
     OilTracker oil(sim);

@@ -107,13 +107,20 @@ TEST(OilVerdict, HeldFailedOrNoVerdict) {
   EXPECT_EQ(far.reason, NoVerdictReason::NoContact);
   EXPECT_FALSE(far.oil_reached_boom);
   EXPECT_EQ(verdict_words(far).rfind(kNoContactVerdict, 0), 0u) << verdict_words(far);
-  // every oil particle behind the trailing edge, above the float's bottom (y = 0.5 m): all of it
-  // crossed at once, over the float
-  const Verdict lost = verdict_at_start("[[slick]]\nphase = \"oil\"\nmin = [2.4, 0.6]\nmax = [2.8, 0.7]\n");
+  // every oil particle behind the trailing edge, above the float's bottom (y = 0.5 m): by the
+  // escaped fraction's rule, all of it crossed at once, over the float
+  const std::string behind = "[[slick]]\nphase = \"oil\"\nmin = [2.4, 0.6]\nmax = [2.8, 0.7]\n";
+  const Verdict lost = verdict_at_start(behind, {"failure.rule=\"escaped_fraction\""});
+  EXPECT_EQ(lost.rule, "escaped_fraction");
   EXPECT_EQ(lost.kind, VerdictKind::Failed);
   EXPECT_DOUBLE_EQ(lost.failure_time, 0.0);
   EXPECT_EQ(lost.modes, std::vector<std::string>{"splash_over"});
   EXPECT_DOUBLE_EQ(lost.escaped_fraction, 1.0);
+  // by the loss rate, nothing crossed the trailing plane: the boom never held that oil
+  const Verdict never = verdict_at_start(behind);
+  EXPECT_EQ(never.rule, "loss_rate");
+  EXPECT_EQ(never.kind, VerdictKind::NoVerdict);
+  EXPECT_FALSE(never.oil_reached_boom);
   // three different verdicts, three different sentences
   EXPECT_NE(verdict_words(held), verdict_words(far));
   EXPECT_NE(verdict_words(held), verdict_words(lost));

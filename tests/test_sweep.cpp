@@ -138,16 +138,20 @@ TEST(Sweep, CsvHasOneRowARunAndQuotes) {
   b.exit_status = 3;
   b.verdict.status = "unstable";
   b.verdict.reason = NoVerdictReason::UnstableEarly;
+  b.verdict.rule = "escaped_fraction";
   const std::string csv = sweep_csv({{"a.x", {"1", "2"}}, {"b.y", {"a,b", "c"}}}, {a, b});
   std::stringstream ss(csv);
   std::string l0, l1, l2, l3;
   std::getline(ss, l0), std::getline(ss, l1), std::getline(ss, l2);
   EXPECT_FALSE(std::getline(ss, l3));
   EXPECT_EQ(l0, "run,a.x,b.y,status,exit_status,escaped_fraction,failed,oil_reached_boom,failure_modes,failure_time,"
-                "wall_seconds,tow_complete,verdict,verdict_words");
+                "wall_seconds,tow_complete,verdict,verdict_words,failure_rule");
   // the verdict's words are quoted where they hold a comma
   EXPECT_EQ(l1.rfind("x_1,1,\"a,b\",finished,0,0.250000,true,true,drainage;planing,,3.0,false,failed,", 0), 0u) << l1;
   EXPECT_EQ(l2.rfind("x_2,2,c,unstable,3,,,,,,,,no_verdict,", 0), 0u) << l2;
+  // the rule each verdict is by, last
+  EXPECT_EQ(l1.substr(l1.rfind(',')), ",loss_rate") << l1;
+  EXPECT_EQ(l2.substr(l2.rfind(',')), ",escaped_fraction") << l2;
 }
 
 TEST(Sweep, EnvelopePicture) {

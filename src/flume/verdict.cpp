@@ -55,6 +55,8 @@ namespace {
 
 std::string percent(double f) { return fmt::format("{:.1f}%", 100.0 * f); }
 std::string threshold_text(double thr) { return fmt::format("{:.3g}%", 100.0 * thr); }
+std::string rate_text(double r) { return fmt::format("{:.3g} m²/s", r); }
+std::string window_text(double w) { return fmt::format("{:.3g} s", w); }
 
 }  // namespace
 
@@ -63,6 +65,10 @@ std::string verdict_words(const Verdict& v) {
   const std::string lost = ef_known ? percent(v.escaped_fraction) + " of the released oil escaped" : std::string();
   switch (v.kind) {
     case VerdictKind::Failed: {
+      if (v.status == "unstable" && v.rule == "loss_rate")
+        return fmt::format("the boom failed: the net oil loss rate had stayed above {} for {} (first loss) when the "
+                           "run went unstable{}",
+                           rate_text(v.first_loss_rate), window_text(v.window), ef_known ? "; " + lost : std::string());
       if (v.status == "unstable")
         return fmt::format("the boom failed: {} of the released oil had escaped, more than the {} threshold, when the "
                            "run went unstable",
@@ -70,10 +76,25 @@ std::string verdict_words(const Verdict& v) {
       std::string s = "the boom failed";
       if (std::isfinite(v.failure_time)) s += fmt::format(" at t = {:.2f} s", v.failure_time);
       s += v.modes.empty() ? std::string(" (mode not named)") : " by " + failure_mode_words(v.modes);
+      const bool submerged_only = v.modes.size() == 1 && v.modes[0] == "submergence";
+      if (v.rule == "loss_rate" && !submerged_only) {
+        s += fmt::format(": the net oil loss rate stayed above {} for {} (first loss)", rate_text(v.first_loss_rate),
+                         window_text(v.window));
+        if (std::isfinite(v.gross_loss_time))
+          s += fmt::format("; gross loss (above {}) at t = {:.2f} s", rate_text(v.gross_loss_rate), v.gross_loss_time);
+      }
       if (ef_known) s += "; " + lost;
       return s;
     }
     case VerdictKind::Held: {
+      if (v.rule == "loss_rate") {
+        std::string s = "the boom held the oil: ";
+        s += std::isfinite(v.max_loss_rate) ? fmt::format("the net loss rate peaked at {}", rate_text(std::max(0.0, v.max_loss_rate)))
+                                            : std::string("the net loss rate stayed");
+        s += fmt::format(", below first loss ({} for {})", rate_text(v.first_loss_rate), window_text(v.window));
+        if (ef_known) s += "; " + lost;
+        return s;
+      }
       std::string s = "the boom held the oil: " + (ef_known ? lost : std::string("no escaped fraction recorded"));
       const bool forgiven = ef_known && v.escaped_fraction > v.threshold && std::isfinite(v.escaped_in_transient) &&
                             v.escaped_in_transient > 0;
@@ -91,6 +112,9 @@ std::string verdict_words(const Verdict& v) {
   switch (v.reason) {
     case NoVerdictReason::NoContact: return std::string(kNoContactVerdict) + (ef_known ? "; " + lost : std::string());
     case NoVerdictReason::UnstableEarly:
+      if (v.rule == "loss_rate")
+        return fmt::format("no verdict: the run went unstable before first loss (a net loss rate above {} for {}){}",
+                           rate_text(v.first_loss_rate), window_text(v.window), ef_known ? "; " + lost : std::string());
       return fmt::format("no verdict: the run went unstable with {} of the released oil escaped, not more than the {} "
                          "threshold",
                          ef_known ? percent(v.escaped_fraction) : std::string("an unknown part"),

@@ -33,6 +33,14 @@ struct Verdict {
   double escaped_in_transient = kUnknown;  // of the released oil, crossed in the initial transient
   double transient_end = kUnknown;         // the end of the initial transient (s)
   double threshold = 0.05;                 // failure.threshold
+  /// The rule the verdict was reached by: "loss_rate" or "escaped_fraction" (summary.json's
+  /// failure_rule; a summary without it is from before the loss-rate rule: "escaped_fraction").
+  std::string rule = "loss_rate";
+  double first_loss_rate = 0.002;          // failure.first_loss_rate (m^2/s)
+  double gross_loss_rate = 0.02;           // failure.gross_loss_rate (m^2/s)
+  double window = 1.0;                     // failure.window (s)
+  double gross_loss_time = kUnknown;       // when gross loss held (loss_rate; unknown: it did not)
+  double max_loss_rate = kUnknown;         // the largest windowed net loss rate since the oil met the boom (m^2/s)
   bool oil_reached_boom = false;           // the boom met the oil (docs/model.md §4.2)
   /// 1: the boom reached boom.x_end; 0: the run ended before it did; -1: unknown, or a boom
   /// that is not towed.
@@ -57,10 +65,15 @@ bool verdict_kind_of_key(const std::string& key, VerdictKind& k);
 inline constexpr const char* kNoContactVerdict =
     "no verdict: the oil never reached the boom (raise time.end or start the boom nearer)";
 
-/// The verdict in words, as one clause that starts in lower case and has no full stop, e.g.
-/// "the boom failed at t = 7.10 s by drainage and critical accumulation; 89.4% of the released
-/// oil escaped", "the boom held the oil: 1.2% of the released oil escaped (it fails beyond 5%
-/// after the initial transient)" or "no verdict: the oil never reached the boom (…)".
+/// The verdict in words, as one clause that starts in lower case and has no full stop. Under the
+/// loss-rate rule, e.g. "the boom failed at t = 7.10 s by drainage: the net oil loss rate stayed
+/// above 0.002 m²/s for 1 s (first loss); gross loss (0.02 m²/s) at t = 9.30 s; 89.4% of the
+/// released oil escaped" or "the boom held the oil: the net loss rate peaked at 0.0011 m²/s,
+/// below first loss (0.002 m²/s for 1 s); 1.2% of the released oil escaped"; under the escaped
+/// fraction's rule "the boom failed at t = 7.10 s by drainage and critical accumulation; 89.4% of
+/// the released oil escaped" or "the boom held the oil: 1.2% of the released oil escaped (it
+/// fails beyond 5% after the initial transient)"; or "no verdict: the oil never reached the boom
+/// (…)".
 std::string verdict_words(const Verdict& v);
 
 /// When the tow is not complete (tow_complete 0): "the tow is not complete: the run ended with

@@ -24,6 +24,14 @@ std::optional<Verdict> read_verdict(const nlohmann::json& s, double threshold, d
   // a summary from before transient_end was written: the oil is taken to have reached the boom
   v.oil_reached_boom = !s.contains("transient_end") || !s["transient_end"].is_null();
   v.failure_time = number(s, "failure_time");
+  // a summary from before the loss-rate rule was judged by the escaped fraction
+  v.rule = s.contains("failure_rule") && s["failure_rule"].is_string() ? s["failure_rule"].get<std::string>()
+                                                                       : std::string("escaped_fraction");
+  if (const double r = number(s, "first_loss_rate"); std::isfinite(r)) v.first_loss_rate = r;
+  if (const double r = number(s, "gross_loss_rate"); std::isfinite(r)) v.gross_loss_rate = r;
+  if (const double w = number(s, "failure_window"); std::isfinite(w)) v.window = w;
+  v.gross_loss_time = number(s, "gross_loss_time");
+  v.max_loss_rate = number(s, "oil_loss_rate_max");
   if (s.contains("failure_mode")) {
     const auto& m = s["failure_mode"];
     if (m.is_string()) v.modes.push_back(m.get<std::string>());

@@ -177,26 +177,23 @@ RunOutcome read_run_outcome(const std::string& dir, int exit_status, double thre
     } catch (const json::exception&) {
     }
   }
-  // the last row of the time series tells how much oil had escaped when the run stopped
-  double ef = std::numeric_limits<double>::quiet_NaN();
+  // the last row of the time series tells how much oil had escaped when the run stopped, and
+  // whether the boom had failed by the case's rule (column `failed`; absent before the loss-rate rule)
+  double ef = std::numeric_limits<double>::quiet_NaN(), failed_col = std::numeric_limits<double>::quiet_NaN();
   std::ifstream csv(dir + "/timeseries.csv");
   std::string head, line, last;
   if (std::getline(csv, head)) {
     while (std::getline(csv, line))
       if (!line.empty()) last = line;
-    int col = -1, k = 0;
-    std::stringstream hs(head);
+    std::vector<std::string> names, fields;
+    std::stringstream hs(head), ls(last);
     std::string f;
-    while (std::getline(hs, f, ',')) {
-      if (f == "oil_escaped_fraction") col = k;
-      ++k;
-    }
-    if (col >= 0 && !last.empty()) {
-      std::stringstream ls(last);
-      for (int i = 0; i <= col && std::getline(ls, f, ','); ++i) {
-      }
+    while (std::getline(hs, f, ',')) names.push_back(f);
+    while (std::getline(ls, f, ',')) fields.push_back(f);
+    for (std::size_t k = 0; k < names.size() && k < fields.size(); ++k) {
+      if (names[k] != "oil_escaped_fraction" && names[k] != "failed") continue;
       try {
-        ef = std::stod(f);
+        (names[k] == "failed" ? failed_col : ef) = std::stod(fields[k]);
       } catch (const std::exception&) {
       }
     }
@@ -204,7 +201,16 @@ RunOutcome read_run_outcome(const std::string& dir, int exit_status, double thre
   Verdict& v = o.verdict;
   v.escaped_fraction = ef;
   v.status = o.status;
-  const bool lost = std::isfinite(ef) && ef > threshold;
+  // the rule the run was judged by (run.json, written at its start)
+  if (const auto rj = read_json_file(dir + "/run.json"); rj && rj->is_object()) {
+    const json& r = *rj;
+    v.rule = r.contains("failure_rule") && r["failure_rule"].is_string() ? r["failure_rule"].get<std::string>()
+                                                                          : std::string("escaped_fraction");
+    if (r.contains("first_loss_rate") && r["first_loss_rate"].is_number()) v.first_loss_rate = r["first_loss_rate"].get<double>();
+    if (r.contains("gross_loss_rate") && r["gross_loss_rate"].is_number()) v.gross_loss_rate = r["gross_loss_rate"].get<double>();
+    if (r.contains("failure_window") && r["failure_window"].is_number()) v.window = r["failure_window"].get<double>();
+  }
+  const bool lost = std::isfinite(failed_col) ? failed_col > 0.5 : std::isfinite(ef) && ef > threshold;
   v.oil_reached_boom = lost || (have && s.contains("transient_end") && !s["transient_end"].is_null());
   if (o.status == "unstable") {
     // the boom had lost the oil before the run broke down: failed; else no verdict
@@ -231,6 +237,7 @@ json critical_run_json(const RunOutcome& r, double value) {
   j["escaped_fraction"] = std::isfinite(v.escaped_fraction) ? json(v.escaped_fraction) : json(nullptr);
   j["failure_time"] = v.failed() && std::isfinite(v.failure_time) ? json(v.failure_time) : json(nullptr);
   j["failure_mode"] = v.modes;
+  j["failure_rule"] = v.rule;
   j["wall_seconds"] = std::isfinite(r.wall_seconds) ? json(r.wall_seconds) : json(nullptr);
   return j;
 }
@@ -242,7 +249,7 @@ std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOut
     s += csv_field(k.key);
   }
   s += ",status,exit_status,escaped_fraction,failed,oil_reached_boom,failure_modes,failure_time,wall_seconds,"
-       "tow_complete,verdict,verdict_words\n";
+       "tow_complete,verdict,verdict_words,failure_rule\n";
   for (const auto& r : runs) {
     const Verdict& v = r.verdict;
     s += csv_field(r.name);
@@ -261,6 +268,8 @@ std::string sweep_csv(const std::vector<VaryKey>& keys, const std::vector<RunOut
                      csv_field(modes), v.failed() ? num(v.failure_time, "{:.4g}") : std::string(),
                      num(r.wall_seconds, "{:.1f}"), v.tow_complete < 0 ? "" : v.tow_complete ? "true" : "false",
                      verdict_key(v.kind), csv_field(r.verdict_words()));
+    s.pop_back();
+    s += "," + csv_field(v.rule) + "\n";
   }
   return s;
 }
