@@ -1,4 +1,4 @@
-// `boomsph sweep` and `boomsph critical` on a tiny flume (dx = 0.2 m, 2 s, a short skirt that fails by
+// `boomsph sweep` and `boomsph critical` on a tiny flume (dx = 0.2 m, 3 s, a short skirt that fails by
 // splash-over at high speed): the grid, sweep.csv, the envelope, keep-and-resume, an unstable run as
 // a row, the bisection, and the same sweep under mpirun -np 2.
 #include <gtest/gtest.h>
@@ -35,10 +35,16 @@ int count(const std::string& text, const std::string& what) {
 }
 
 const std::string kCase = src("cases/paper/fig4-light.toml");
-const std::string kTiny = " --set resolution.dx=0.2 --set time.end=2 --set output.pictures=[] --set output.snapshots=false "
-                          "--set boom.x0=10 --set boom.skirt_length=0.2 --set failure.transient=0.5";
-const std::vector<std::string> kTinySets = {"resolution.dx=0.2", "time.end=2", "output.pictures=[]", "output.snapshots=false",
-                                            "boom.x0=10", "boom.skirt_length=0.2", "failure.transient=0.5"};
+// The inlet pours its 0.4 m² per metre (0.5 m/s for 0.8 s, as much as 0.2 m/s for 2 s) before the
+// boom, towed at up to 1.5 m/s from x0 = 10, reaches its zone (a boom that reaches the inlet while
+// it pours is refused). By t = 3 s the oil splashes over the float at 1.5 m/s; at 1.0 m/s (skirt 10°)
+// it is held.
+const std::string kTiny = " --set resolution.dx=0.2 --set time.end=3 --set output.pictures=[] --set output.snapshots=false "
+                          "--set boom.x0=10 --set boom.skirt_length=0.2 --set failure.transient=0.5 "
+                          "--set inlet.duration=0.8 --set inlet.speed=0.5";
+const std::vector<std::string> kTinySets = {"resolution.dx=0.2", "time.end=3", "output.pictures=[]", "output.snapshots=false",
+                                            "boom.x0=10", "boom.skirt_length=0.2", "failure.transient=0.5",
+                                            "inlet.duration=0.8", "inlet.speed=0.5"};
 
 using Table = std::vector<std::map<std::string, std::string>>;
 Table read_table(const std::string& path) {
@@ -97,7 +103,7 @@ TEST(Sweep, GridTableEnvelopeKeepAndResume) {
     const auto s = nlohmann::json::parse(sj);
     EXPECT_EQ(t[i].at("failed"), s["failed"].get<bool>() ? "true" : "false");
     EXPECT_NEAR(ef, s["oil_escaped_fraction"].get<double>(), 1e-6);
-    // time.end = 2 s stops every run about 2 m into its 7-m tow
+    // time.end = 3 s stops every run 2.75-4.1 m into its 7-m tow
     EXPECT_EQ(t[i].at("tow_complete"), "false");
     EXPECT_EQ(s["tow_complete"], false);
   }
@@ -302,8 +308,8 @@ TEST(Sweep, RisingTowResumesBitIdentical) {
   for (const auto& s : kTinySets) run += " --set " + s;
   run += " --set time.end=6";
   ASSERT_EQ(sh(run + " --out " + whole, log), 0) << slurp(log);
-  // the boom meets the oil at about t = 2.96 s (step 4200) and fails at step 5967
-  ASSERT_EQ(sh(run + " --out " + parts + " --stop-after-steps 5000", log), 143) << slurp(log);
+  // the boom meets the oil at about t = 3.79 s (step 5390) and fails at step 7213
+  ASSERT_EQ(sh(run + " --out " + parts + " --stop-after-steps 6000", log), 143) << slurp(log);
   {
     std::ifstream in(parts + "/summary.json");
     const auto s = nlohmann::json::parse(in);
