@@ -1,7 +1,7 @@
 // libFuzzer target for case files: parse_case (the loader and every check of the case) on
 // arbitrary bytes and, when the case loads, the fill of its fluid and slick regions, polygon
 // walls and boom shapes (flume/geometry), so the geometry code is fuzzed too. It links what
-// loading and checking a case needs (src/io/case_file, src/io/files, src/flume/geometry, and
+// loading and checking a case needs (src/io/case_file, src/io/files, src/flume/geometry and tow, and
 // src/core/kernel for the kernel's names) and none of the solver's passes, so its instrumented
 // build takes seconds.
 // A CaseError is the expected answer to bad input; anything else that escapes (another

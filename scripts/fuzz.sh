@@ -24,9 +24,9 @@ flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -Isrc "${pkg[@]}"
 libs=(-ltomlplusplus -lfmt)
 
 # The sources loading and checking a case needs, and not the solver's passes: the case loader, the
-# file reading, the geometry of the fill and the kernel's names. Instrumented for coverage but without libFuzzer's
-# main; rebuilt when the source or any header is newer than the object, or the flags changed.
-sources=(src/io/case_*.cpp src/io/files.cpp src/flume/geometry.cpp src/core/kernel.cpp)
+# file reading, the geometry of the fill, the tow's path and the kernel's names. Instrumented for
+# coverage but without libFuzzer's main; rebuilt when the source or any header is newer than the object, or the flags changed.
+sources=(src/io/case_*.cpp src/io/files.cpp src/flume/geometry.cpp src/flume/tow.cpp src/flume/speed_ramp.cpp src/core/kernel.cpp)
 newest_header=$(ls -t src/core/*.hpp src/flume/*.hpp src/io/*.hpp | head -n 1)
 stamp="$out/obj/flags"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$CXX ${flags[*]}" ]; then

@@ -36,6 +36,7 @@ const std::map<std::string, std::string> kExpected = {
     {"bad_interface_term", "physics.interface_term"},
     {"bad_interface_viscosity", "physics.interface_viscosity"},
     {"boom_outside_flume", "boom.x0"},
+    {"boom_meets_pouring_inlet", "boom.x0"},
     {"boom_shape_two_points", "boom.shape[0].polygon"},
     {"boom_skirt_below_floor", "boom.skirt_length"},
     {"boom_without_flume", "'boom'"},

@@ -15,6 +15,7 @@
 #include "flume/flap.hpp"
 #include "flume/inlet.hpp"
 #include "flume/simulation.hpp"
+#include "flume/tow.hpp"
 #include "core/passes.hpp"
 #include "io/case_file.hpp"
 
@@ -363,3 +364,61 @@ TEST(CaseSets, ConsistentSetIsThePaperSetWithTheConvergingInterfaceTerms) {
   }
 }
 }  // namespace
+
+// The towed boom's path against the inlet (flume/tow.hpp): the boom's float (0.3 m wide) starts
+// at x0 = 6 m and is towed at 1.2 m/s after a 0.5-s ramp, so its upstream face, widened by dx =
+// 0.1, reaches the inlet's zone [3.5, 4.5] after 1.25 m: at t = 0.25 + 1.25 / 1.2 = 1.2917 s.
+TEST(Tow, BoomMeetsThePouringInletWhenItsFaceReachesTheZone) {
+  Case c = parse_case(std::string(R"toml(
+[resolution]
+dx = 0.1
+)toml") + tu::kWaterAndLightOil + R"toml(
+[time]
+end = 3.0
+[flume]
+length = 12.0
+depth = 1.0
+wall_height = 1.6
+[inlet]
+phase = "oil"
+x = 4.0
+width = 1.0
+speed = 0.2
+duration = 1.0
+[boom]
+x0 = 6.0
+x_end = 1.0
+speed = 1.2
+float_width = 0.3
+float_height = 0.2
+skirt_length = 0.3
+)toml",
+                      "tow.toml");
+  // pouring for 1 s, it has stopped before the boom arrives: the case loads
+  EXPECT_LT(boom_meets_pouring_inlet(c), 0);
+  c.inlet.duration = 2.0;
+  EXPECT_NEAR(boom_meets_pouring_inlet(c), 0.25 + 1.25 / 1.2, 2e-3);
+  // a tow that ends before the inlet never reaches it, nor does a run that ends first
+  c.boom.x_end = 5.0;
+  EXPECT_LT(boom_meets_pouring_inlet(c), 0);
+  c.boom.x_end = 1.0;
+  c.t_end = 1.2;
+  EXPECT_LT(boom_meets_pouring_inlet(c), 0);
+  c.t_end = 3.0;
+  // a skirt raked 30 degrees forward: its tip 0.3 sin 30 = 0.15 m ahead of the centre, with half
+  // the skirt's 0.02 m thickness, leads the float's face (0.15 m) by 0.01 m: it arrives sooner
+  c.boom.x_end = 1.0;
+  c.boom.skirt_angle_deg = -30.0;
+  EXPECT_NEAR(boom_meets_pouring_inlet(c), 0.25 + (1.25 - 0.01) / 1.2, 2e-3);
+  // a boom that starts past boom.x_end ends its run at once, before it gets there
+  c.boom.x_end = 6.5;
+  EXPECT_LT(boom_meets_pouring_inlet(c), 0);
+  // the boom over the inlet from the start
+  c.boom.x0 = 4.2;
+  c.boom.x_end = 1.0;
+  EXPECT_DOUBLE_EQ(boom_meets_pouring_inlet(c), 0.0);
+  // held (boom.speed = 0) clear of the zone, it never reaches it
+  c.boom.x0 = 6.0;
+  c.boom.speed = 0.0;
+  EXPECT_LT(boom_meets_pouring_inlet(c), 0);
+}

@@ -9,6 +9,7 @@
 #include "core/particles.hpp"
 #include "core/system.hpp"
 #include "flume/geometry.hpp"
+#include "flume/tow.hpp"
 
 namespace boomsph {
 
@@ -75,10 +76,7 @@ BoomDesign boom_design(const Case& c) {
 
 Boom::Boom(int index, const BoomDef& def, const BoomDesign& design, Vec2 gravity)
     : RigidBody(index, "boom"), def_(def), design_(design), g_(gravity[1]) {
-  ramp_.base = def.speed;
-  ramp_.startup = def.ramp;
-  ramp_.rate = def.speed_ramp;
-  ramp_.max = def.speed_max;
+  ramp_ = tow_ramp(def);
   def_.x0 = design.x0;
   xc = def_.x0;
   yc = design.y_start;

@@ -13,6 +13,7 @@
 
 #include "core/errors.hpp"
 #include "flume/geometry.hpp"
+#include "flume/tow.hpp"
 #include "io/files.hpp"
 
 namespace boomsph {
@@ -709,6 +710,18 @@ void check_boom_mass_above_skirt(Section& s, const Case& c, const BoomDef& b) {
                                b.mass, skirt));
 }
 
+/// The towed boom must not reach the inlet while it pours: the inlet would make its oil inside
+/// the float (the run then goes unstable under it).
+void check_boom_clear_of_inlet(Section& s, const Case& c) {
+  const double t = boom_meets_pouring_inlet(c);
+  if (t < 0) return;
+  s.fail("x0", fmt::format("the towed boom reaches the inlet's zone [{:g}, {:g}] m at t = {:.3g} s, before the inlet "
+                           "stops pouring at t = {:g} s (inlet.duration): start the boom farther from the inlet "
+                           "(boom.x0), end its tow before it (boom.x_end), tow it slower, or pour for a shorter time",
+                           c.inlet.x_center - 0.5 * c.inlet.width, c.inlet.x_center + 0.5 * c.inlet.width, t,
+                           c.inlet.duration));
+}
+
 /// [boom] (a flume's): the towed boom.
 void read_boom(Section& top, Case& c) {
   Section s = top.sub("boom");
@@ -731,6 +744,7 @@ void read_boom(Section& top, Case& c) {
     if (b.x0 - b.float_width < 0 || b.x0 + b.float_width > c.flume.length)
       s.fail("x0", fmt::format("the boom at x0 = {} lies outside the flume [0, {}]", b.x0, c.flume.length));
     if (b.x_end < 0 || b.x_end > c.flume.length) s.fail("x_end", "must lie inside the flume");
+    check_boom_clear_of_inlet(s, c);
   }
   s.finish();
 }
