@@ -226,6 +226,8 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
       j["oil_lost_volume_over"] = oil.loss().lost_over();
       // the smallest mean rate a window resolves: one particle's volume crossing in it
       j["loss_rate_resolution"] = c.dx * c.dx / c.failure.window;
+      // false: one particle crossing in a window is already first loss, so the rule counts particles
+      j["first_loss_resolved"] = c.dx * c.dx / c.failure.window <= c.failure.first_loss_rate;
       json lv;
       for (int k = 0; k < kFailureModes; ++k)
         lv[failure_mode_name(static_cast<FailureMode>(k))] = oil.loss_mode_volume()[static_cast<std::size_t>(k)];

@@ -372,7 +372,7 @@ TEST(Run, KilledRunResumesFromItsLastCheckpoint) {
 namespace {
 
 // A 3-m flume at dx = 0.1 m: a slick on the water and a boom towed from x0 toward boom.x_end.
-std::string verdict_case(double slick_x, double x0, double x_end, double t_end) {
+std::string verdict_case(double slick_x, double x0, double x_end, double t_end, const std::string& more = "") {
   return "[case]\nname = \"verdict\"\n[resolution]\ndx = 0.1\n"
          "[[phases]]\nname = \"water\"\nrho0 = 1000.0\nnu = 1.0e-6\n"
          "[[phases]]\nname = \"oil\"\nrho0 = 850.0\nnu = 3.32e-6\n"
@@ -382,7 +382,7 @@ std::string verdict_case(double slick_x, double x0, double x_end, double t_end) 
          "[[slick]]\nphase = \"oil\"\nmin = [" + std::to_string(slick_x) + ", 0.6]\nmax = [" +
          std::to_string(slick_x + 0.5) + ", 0.7]\n"
          "[boom]\nx0 = " + std::to_string(x0) + "\nspeed = 0.5\nx_end = " + std::to_string(x_end) +
-         "\nfloat_width = 0.3\nfloat_height = 0.2\nskirt_length = 0.2\n";
+         "\nfloat_width = 0.3\nfloat_height = 0.2\nskirt_length = 0.2\n" + more;
 }
 
 // The verdict the outputs of the run in `dir` give, each parsed, checked against the others;
@@ -451,7 +451,8 @@ std::string one_verdict_everywhere(const std::string& dir, const std::string& lo
 
 // Two short runs of a towed boom: in the first the oil is far ahead and time.end comes first (no
 // verdict, the tow not complete); in the second the slick starts behind the boom, over the
-// float (failed at once by splash-over), and the boom reaches boom.x_end. The command's last
+// float (failed at once by splash-over under the escaped fraction's rule: no oil crosses the
+// trailing plane, so the loss rate would give no verdict), and the boom reaches boom.x_end. The command's last
 // lines, summary.json, report.html, sweep.csv's row and critical.json's entry say the same.
 TEST(Run, VerdictIsTheSameInEveryOutput) {
   const std::string d = tmp("verdict");
@@ -467,7 +468,7 @@ TEST(Run, VerdictIsTheSameInEveryOutput) {
   const std::string far = run("far", verdict_case(0.3, 2.5, 0.5, 0.3));
   EXPECT_EQ(one_verdict_everywhere(d + "/far", far), "no_verdict");
   EXPECT_EQ(nlohmann::json::parse(slurp(d + "/far/summary.json"))["tow_complete"], false);
-  const std::string behind = run("behind", verdict_case(2.4, 2.0, 1.95, 2.0));
+  const std::string behind = run("behind", verdict_case(2.4, 2.0, 1.95, 2.0, "[failure]\nrule = \"escaped_fraction\"\n"));
   EXPECT_EQ(one_verdict_everywhere(d + "/behind", behind), "failed");
   EXPECT_EQ(nlohmann::json::parse(slurp(d + "/behind/summary.json"))["tow_complete"], true);
   fs::remove_all(d);

@@ -168,6 +168,22 @@ const std::map<std::string, std::string>& summary_labels() {
       {"slick_face_thickness", "Slick: thickness at the boom's face, mean over failure.window (m)"},
       {"oil_below_tip", "Slick: oil below the skirt tip, mean over failure.window (m² per m)"},
       {"slick_head_resolved", "Slick: headwave resolved (at least 2h thick)"},
+      {"failure_rule", "Verdict's rule (failure.rule)"},
+      {"first_loss_rate", "First loss: net loss rate above (m²/s per m)"},
+      {"gross_loss_rate", "Gross loss: net loss rate above (m²/s per m)"},
+      {"failure_window", "Window of the loss rate and the slick's means (s)"},
+      {"first_loss_time", "First loss at (s)"},
+      {"gross_loss_time", "Gross loss at (s)"},
+      {"oil_loss_rate", "Net oil loss rate at the end, mean over failure.window (m²/s per m)"},
+      {"oil_loss_rate_under", "… under the float (m²/s per m)"},
+      {"oil_loss_rate_over", "… over the float (m²/s per m)"},
+      {"oil_loss_rate_max", "Largest net loss rate since the boom met the oil (m²/s per m)"},
+      {"oil_lost_volume", "Net oil volume lost across the trailing plane (m² per m)"},
+      {"oil_lost_volume_under", "… under the float (m² per m)"},
+      {"oil_lost_volume_over", "… over the float (m² per m)"},
+      {"loss_rate_resolution", "Smallest loss rate a window resolves: one particle's volume (m²/s per m)"},
+      {"lost_volume_by_mode", "Lost volume by mode (m² per m)"},
+      {"first_loss_resolved", "First loss resolved (one particle a window is below failure.first_loss_rate)"},
   };
   return m;
 }
@@ -478,7 +494,9 @@ void write_run_report(const std::string& dir, const std::vector<std::string>& ex
     static const char* order[] = {"status", "particles", "fluid_particles", "steps", "simulated_time", "wall_seconds",
                                   "particle_steps_per_second", "threads", "oil_released", "oil_contained",
                                   "oil_escaped", "oil_escaped_fraction", "oil_escaped_after_transient", "verdict", "failed",
-                                  "failure_mode", "failure_time", "transient_end", "escaped_volume_by_mode",
+                                  "failure_rule", "failure_mode", "failure_time", "first_loss_time", "gross_loss_time",
+                                  "oil_loss_rate", "oil_loss_rate_max", "loss_rate_resolution", "first_loss_resolved", "oil_lost_volume",
+                                  "lost_volume_by_mode", "transient_end", "escaped_volume_by_mode",
                                   "oil_mass_error", "tow_complete", "boom_mass", "boom_draft", "boom_x", "boom_y", "dx", "h", "kernel",
                                   "sound_speed", "snapshots", "phase_seconds", "case", "case_file", "version"};
     std::vector<std::string> shown;
@@ -488,6 +506,10 @@ void write_run_report(const std::string& dir, const std::vector<std::string>& ex
       const auto it = labels.find(k);
       std::string val = json_value_html(summary[k]);
       if (k == "oil_escaped_fraction" && summary[k].is_number()) val = pct(summary[k].get<double>());
+      if (k == "first_loss_resolved" && summary[k].is_boolean())
+        val = summary[k].get<bool>() ? "yes"
+                                     : "no: one particle crossing in a window is more than failure.first_loss_rate, so "
+                                       "first loss is one particle's crossing at this dx";
       if (k == "slick_head_resolved" && summary[k].is_boolean())
         val = summary[k].get<bool>() ? "yes" : "no: the headwave is thinner than 2h, below what the kernel resolves";
       if (k == "failure_mode") {
