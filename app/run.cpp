@@ -233,6 +233,17 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
         lv[failure_mode_name(static_cast<FailureMode>(k))] = oil.loss_mode_volume()[static_cast<std::size_t>(k)];
       j["lost_volume_by_mode"] = lv;
     }
+    // the verdict by each rule, the case's and the other, so that a table can set them side by side
+    json both;
+    for (const auto rule : {FailureDef::Rule::LossRate, FailureDef::Rule::EscapedFraction}) {
+      Verdict w = oil.verdict(sim, rule);
+      if (status != "finished") w.mark_unfinished(status);
+      both[w.rule] = {{"verdict", verdict_key(w.kind)},
+                      {"failure_time", w.failed() ? json(w.failure_time) : json(nullptr)},
+                      {"failure_mode", w.modes},
+                      {"verdict_words", verdict_words(w)}};
+    }
+    j["verdicts"] = both;
     j["failure_mode"] = oil.modes();
     j["failure_time"] = oil.failed() ? json(oil.failure_time()) : json(nullptr);
     j["boom_submerged"] = oil.submerged();

@@ -135,10 +135,11 @@ int cmd_paper(const std::string& out, const std::string& model, std::string case
   }
   md += "\nSettings: ";
   md += sets.empty() ? fmt::format("those of {}", folder) : fmt::format("{} with --set {}", folder, fmt::join(sets, " --set "));
-  md += ". A run fails when more than failure.threshold (5%) of the released oil escapes after the initial transient,\n"
-        "which starts when an oil particle first comes within failure.contact_distance (0.5 m) of the boom's face\n"
-        "or, at the latest, when the face has passed where the oil was put; a run in which neither happens has no\n"
-        "verdict (the oil never reached the boom).\n";
+  md += ". A run is judged by its failure.rule (the table's last column; docs/model.md §4). By \"loss_rate\" (the\n"
+        "default) it fails at first loss: the net oil volume crossing the boom's trailing plane, a mean over\n"
+        "failure.window (1 s), stays above failure.first_loss_rate (0.002 m²/s per metre) for a whole window. By\n"
+        "\"escaped_fraction\" it fails when more than failure.threshold (5%) of the released oil escapes after the\n"
+        "initial transient. A run in which the oil never reached the boom has no verdict.\n";
   md += "Where boomsph differs from the paper, docs/paper.md discusses why.\n";
   write_file_atomic(out + "/paper.md", md);
   write_file_atomic(out + "/paper.json", json{{"model", model}, {"cases", folder}, {"runs", pj}, {"overrides", sets}}.dump(2) + "\n");

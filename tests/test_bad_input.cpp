@@ -47,6 +47,8 @@ const std::map<std::string, std::string> kExpected = {
     {"boom_bad_mass_rule", "boom.mass_rule"},
     {"failure_contact_distance_zero", "failure.contact_distance"},
     {"measure_cell_zero", "measure.cell"},
+    {"failure_bad_rule", "failure.rule"},
+    {"failure_gross_below_first", "failure.gross_loss_rate"},
     {"box_max_below_min", "fluid[0].max"},
     {"cfl_out_of_range", "time.cfl"},
     {"bad_time_scheme", "time.scheme"},

@@ -236,8 +236,8 @@ FailureMode OilTracker::under_loss_state(const Simulation& sim) const {
                          oil_layer_reaches_tip(field, x_face, y_tip, r));
 }
 
-double OilTracker::failure_time() const {
-  const double by_rule = rule_ == FailureDef::Rule::LossRate ? first_loss_.time() : escape_time_;
+double OilTracker::failure_time(FailureDef::Rule rule) const {
+  const double by_rule = rule == FailureDef::Rule::LossRate ? first_loss_.time() : escape_time_;
   if (by_rule < 0) return submerged_time_;
   return submerged_time_ < 0 ? by_rule : std::min(by_rule, submerged_time_);
 }
@@ -272,11 +272,11 @@ OilAccount OilTracker::account(const Simulation& sim) const {
   return a;
 }
 
-std::vector<std::string> OilTracker::modes() const {
+std::vector<std::string> OilTracker::modes(FailureDef::Rule rule) const {
   std::vector<std::string> out;
-  if (!failed()) return out;
+  if (failure_time(rule) < 0) return out;
   if (submerged()) out.emplace_back("submergence");
-  const auto& vol = rule_ == FailureDef::Rule::LossRate ? loss_mode_volume_ : mode_volume_;
+  const auto& vol = rule == FailureDef::Rule::LossRate ? loss_mode_volume_ : mode_volume_;
   double total = 0;
   for (double v : vol) total += v;
   std::vector<int> idx{0, 1, 2, 3, 4};
@@ -302,12 +302,12 @@ bool run_is_over(const Simulation& sim, const OilTracker& oil) {
          (sim.config().failure.end_run && oil.failed());
 }
 
-Verdict OilTracker::verdict(const Simulation& sim) const {
+Verdict OilTracker::verdict(const Simulation& sim, FailureDef::Rule rule) const {
   const Case& c = sim.config();
   const OilAccount a = account(sim);
   Verdict v;
   v.threshold = threshold_;
-  v.rule = rule_ == FailureDef::Rule::LossRate ? "loss_rate" : "escaped_fraction";
+  v.rule = rule == FailureDef::Rule::LossRate ? "loss_rate" : "escaped_fraction";
   v.first_loss_rate = c.failure.first_loss_rate;
   v.gross_loss_rate = c.failure.gross_loss_rate;
   v.window = c.failure.window;
@@ -318,10 +318,10 @@ Verdict OilTracker::verdict(const Simulation& sim) const {
   if (transient_end() >= 0) v.transient_end = transient_end();
   v.oil_reached_boom = t_contact_ >= 0;
   v.boom_lost = boom_lost_;
-  if (failed()) {
+  if (failure_time(rule) >= 0) {
     v.kind = VerdictKind::Failed;
-    v.failure_time = failure_time();
-    v.modes = modes();
+    v.failure_time = failure_time(rule);
+    v.modes = modes(rule);
   } else {
     v.kind = v.oil_reached_boom ? VerdictKind::Held : VerdictKind::NoVerdict;
     v.reason = NoVerdictReason::NoContact;

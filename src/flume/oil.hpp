@@ -94,11 +94,14 @@ public:
   double x_source_min() const { return x_source_min_; }
   /// The failure time by the case's rule: the first loss (loss_rate) or the escaped fraction's
   /// crossing (escaped_fraction), or the submergence if earlier; -1 while it has not failed.
-  double failure_time() const;
+  double failure_time() const { return failure_time(rule_); }
+  /// The same by a given rule (summary.json's `verdicts` gives both).
+  double failure_time(FailureDef::Rule rule) const;
   double escaped_early() const { return escaped_early_; }
   /// Modes that account for at least 10% of the classified lost oil (by the case's rule: the
   /// loss-mode volumes, or the crossings' modes), largest first, after "submergence".
-  std::vector<std::string> modes() const;
+  std::vector<std::string> modes() const { return modes(rule_); }
+  std::vector<std::string> modes(FailureDef::Rule rule) const;
   bool failed() const { return failure_time() >= 0; }
   /// The case's rule: failure.rule.
   FailureDef::Rule rule() const { return rule_; }
@@ -116,7 +119,9 @@ public:
   /// The verdict as the run stands now: failed (when, how), held, or no verdict (the oil never
   /// reached the boom), with the escaped fractions and whether the tow is complete. The run's last
   /// lines, summary.json and report.html all say this one (flume/verdict.hpp words it).
-  Verdict verdict(const Simulation& sim) const;
+  Verdict verdict(const Simulation& sim) const { return verdict(sim, rule_); }
+  /// The verdict by a given rule, as if the case had chosen it.
+  Verdict verdict(const Simulation& sim, FailureDef::Rule rule) const;
   /// Failure by submergence: the boom's top stayed more than failure.submergence below the
   /// still waterline for failure.submergence_time (from the time it went under), or the boom
   /// sank to the flume bottom.

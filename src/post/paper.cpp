@@ -47,8 +47,8 @@ std::string paper_figure_caption(const std::string& figure) {
 }
 
 std::string paper_table_header() {
-  return "| figure | run | paper | boomsph | failed at t (s) | escaped fraction | failure modes | agrees | wall time (s) |\n"
-         "|---|---|---|---|---|---|---|---|---|\n";
+  return "| figure | run | paper | boomsph | failed at t (s) | escaped fraction | failure modes | agrees | wall time (s) | rule |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n";
 }
 
 PaperRow paper_row(const PaperRun& r, const RunOutcome& o) {
@@ -64,6 +64,7 @@ PaperRow paper_row(const PaperRun& r, const RunOutcome& o) {
   // "failed", "held" or "no_verdict" (also for a run that did not finish), as in its summary.json
   j["verdict"] = verdict_key(v.kind);
   j["verdict_words"] = verdict_words(v);
+  j["failure_rule"] = v.rule;
   PaperRunInfo& info = row.info;
   info.name = r.name;
   info.figure = r.figure;
@@ -87,17 +88,18 @@ PaperRow paper_row(const PaperRun& r, const RunOutcome& o) {
     info.wall_seconds = finite_or(o.wall_seconds, 0.0);
     const std::string when = v.failed() && std::isfinite(v.failure_time) ? fmt::format("{:.2f}", v.failure_time) : "—";
     const std::string modes = failure_mode_words(v.modes);
-    row.markdown = fmt::format("| {} {} | {} | {} | {} | {} | {:.3f} | {} | {} | {:.0f} |\n", r.figure, r.side, r.name,
+    row.markdown = fmt::format("| {} {} | {} | {} | {} | {} | {:.3f} | {} | {} | {:.0f} | {} |\n", r.figure, r.side, r.name,
                                r.paper_outcome, verdict_sentences(v), when, finite_or(v.escaped_fraction, 0.0),
                                modes.empty() ? "—" : modes, !decided ? "no verdict" : v.failed() == r.paper_failed ? "yes" : "**no**",
-                               info.wall_seconds);
+                               info.wall_seconds, v.rule);
   } else {
     const bool known = o.status != "missing";
     if (known) j["status"] = o.status;
-    row.markdown = fmt::format("| {} {} | {} | {} | {} | | | | n/a | |\n", r.figure, r.side, r.name, r.paper_outcome,
+    row.markdown = fmt::format("| {} {} | {} | {} | {} | | | | n/a | | {} |\n", r.figure, r.side, r.name, r.paper_outcome,
                                as_sentence(fmt::format("{} ({}exit {}; see {}.log)", verdict_words(v),
                                                        known ? "status " + o.status + ", " : std::string(),
-                                                       o.exit_status, r.name)));
+                                                       o.exit_status, r.name)),
+                               v.rule);
   }
   return row;
 }
