@@ -14,6 +14,7 @@
 #include <functional>
 #include <numbers>
 
+#include "core/kernel.hpp"
 #include "core/particles.hpp"
 #include "flume/oil.hpp"
 #include "flume/oil_fields.hpp"
@@ -218,4 +219,72 @@ TEST(OilLayerReachesTip, AConnectedLayerDownTheFaceDoesAndDetachedDropletsDoNot)
   // a layer that reaches the tip's depth away from the face but connected to the slick along it
   EXPECT_TRUE(oil_layer_reaches_tip(field_of([&](double x, double y) { return slick(x, y) || (x > 0.5 && x < 0.56 && y > 0.1); }),
                                     face, tip, support));
+}
+
+// The state that names a loss under the skirt, on designed particle sets at dx = 0.02: water on
+// the lattice over [0, 4] x [0, 1] (the still waterline at 1 m), no particles where the boom is
+// (the float [1.85, 2.15] x [0.9, 1.2], a skirt 0.04 m thick hanging from its centre to the tip
+// at y = 0.5: the design draft 0.5 m), and oil in designed regions. Each set is built so that one
+// mode's definition (docs/model.md §4.8) holds and the earlier ones in the order do not; the
+// expected mode is that definition's, not a reading of the code's output.
+namespace {
+
+struct Region {
+  double x0, x1, y0, y1;
+  bool has(double x, double y) const { return x > x0 && x < x1 && y > y0 && y < y1; }
+};
+
+const BoomSection kBoom{1.85, 2.15, 0.5, 1.0, 0.5};
+
+Particles around_the_boom(double dx, const std::vector<Region>& oil) {
+  Particles P;
+  const Region float_{1.85, 2.15, 0.9, 1.2}, skirt{1.98, 2.02, 0.5, 0.9};
+  const int nx = static_cast<int>(std::lround(4.0 / dx)), ny = static_cast<int>(std::lround(1.0 / dx));
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const double x = (i + 0.5) * dx, y = (j + 0.5) * dx;
+      if (float_.has(x, y) || skirt.has(x, y)) continue;
+      bool is_oil = false;
+      for (const Region& r : oil) is_oil = is_oil || r.has(x, y);
+      if (is_oil) P.add(x, y, 0, 0, kOilRho, kOilRho * dx * dx, 1, Kind::Fluid);
+      else P.add(x, y, 0, 0, 1000.0, 1000.0 * dx * dx, 0, Kind::Fluid);
+    }
+  return P;
+}
+
+FailureMode state_of(const std::vector<Region>& oil, const BoomSection& b = kBoom) {
+  const double dx = 0.02;
+  return under_loss_state(around_the_boom(dx, oil), 0, Kernel(KernelType::NewCubic, 1.3 * dx), 0.01, dx, b);
+}
+
+// a slick 0.08 m thick (four particles) in front of the face
+const Region kSlick{0.85, 1.85, 0.92, 1.0};
+
+}  // namespace
+
+TEST(UnderLossState, DropletsDetachedFromTheSlickAreEntrainment) {
+  // two blobs of four particles near the tip, apart from the slick
+  EXPECT_EQ(state_of({kSlick, {1.88, 1.92, 0.58, 0.62}, {1.92, 1.96, 0.52, 0.56}}), FailureMode::Entrainment);
+}
+
+TEST(UnderLossState, ALayerFromTheSlickDownTheSkirtIsDrainage) {
+  // the slick runs down the float's face, under the float and down the skirt's upstream side to
+  // the tip, 0.08 m thick: the face's thickness stays 0.18 m, less than the tip's 0.5 m depth
+  EXPECT_EQ(state_of({kSlick, {1.80, 1.98, 0.82, 0.92}, {1.90, 1.98, 0.5, 0.9}}), FailureMode::Drainage);
+  // the same layer stopping 0.2 m above the tip is not
+  EXPECT_EQ(state_of({kSlick, {1.80, 1.98, 0.82, 0.92}, {1.90, 1.98, 0.7, 0.9}}), FailureMode::Entrainment);
+}
+
+TEST(UnderLossState, ASlickAsThickAsTheDraftAtTheFaceIsCriticalAccumulation) {
+  // the oil against the face reaches 0.55 m down: deeper than the tip
+  EXPECT_EQ(state_of({{1.0, 1.85, 0.45, 1.0}}), FailureMode::CriticalAccumulation);
+}
+
+TEST(UnderLossState, ATipRisenByMoreThanAQuarterOfTheDraftIsPlaning) {
+  // the same thick slick, the tip risen to 0.36 m deep (more than 25% above its 0.5 m design depth)
+  BoomSection risen = kBoom;
+  risen.y_tip = 0.64;
+  EXPECT_EQ(state_of({{1.0, 1.85, 0.45, 1.0}}, risen), FailureMode::Planing);
+  risen.y_tip = 0.6;  // 0.4 m deep: within the tolerance
+  EXPECT_NE(state_of({kSlick}, risen), FailureMode::Planing);
 }

@@ -216,24 +216,27 @@ void OilTracker::update_loss(const Simulation& sim, double dt) {
   gross_loss_.update(t, rate);
 }
 
+FailureMode under_loss_state(const Particles& P, int carrier, const Kernel& K, double cell, double dx,
+                             const BoomSection& b) {
+  const double r = K.support();
+  // the field in front of the boom and under it: from two supports ahead of the face to the
+  // trailing edge, from a support below the tip to a support above the highest oil there
+  const double xlo = b.x_face - 2.0 * r;
+  double ymax = b.y_tip;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i) && P.phase[i] != carrier && P.x[i] >= xlo - r && P.x[i] <= b.x_trail) ymax = std::max(ymax, P.y[i]);
+  const OilField field = oil_fraction_field(P, carrier, K, cell, xlo, b.x_trail, b.y_tip - r, ymax + r);
+  const double face = measure_slick(field, b.x_face, b.y_tip, dx, r).face_thickness;
+  return under_loss_mode(b.waterline - b.y_tip, b.design_draft, std::isfinite(face) ? face : 0.0,
+                         oil_layer_reaches_tip(field, b.x_face, b.y_tip, r));
+}
+
 FailureMode OilTracker::under_loss_state(const Simulation& sim) const {
   const Case& c = sim.config();
   const Boom* b = sim.boom();
-  const Particles& P = sim.particles();
-  const double x_trail = b->xc + b->x_trail_local;
-  const double x_face = b->xc - 0.5 * c.boom.float_width;
-  const double y_tip = b->yc + b->y_skirt_local;
-  const double r = sim.kernel().support();
-  // the field in front of the boom and under it: from two supports ahead of the face to the
-  // trailing edge, from a support below the tip to a support above the highest oil there
-  const double xlo = x_face - 2.0 * r;
-  double ymax = y_tip;
-  for (std::size_t i = 0; i < P.size(); ++i)
-    if (P.is_fluid(i) && P.phase[i] != carrier_ && P.x[i] >= xlo - r && P.x[i] <= x_trail) ymax = std::max(ymax, P.y[i]);
-  const OilField field = oil_fraction_field(P, carrier_, sim.kernel(), c.measure.cell, xlo, x_trail, y_tip - r, ymax + r);
-  const double face = measure_slick(field, x_face, y_tip, c.dx, r).face_thickness;
-  return under_loss_mode(c.boom.waterline - y_tip, b->draft, std::isfinite(face) ? face : 0.0,
-                         oil_layer_reaches_tip(field, x_face, y_tip, r));
+  const BoomSection s{b->xc - 0.5 * c.boom.float_width, b->xc + b->x_trail_local, b->yc + b->y_skirt_local,
+                      c.boom.waterline, b->draft};
+  return boomsph::under_loss_state(sim.particles(), carrier_, sim.kernel(), c.measure.cell, c.dx, s);
 }
 
 double OilTracker::failure_time(FailureDef::Rule rule) const {

@@ -41,6 +41,19 @@ struct OilField;
 /// y_tip + support (the kernel resolves nothing closer to the skirt).
 bool oil_layer_reaches_tip(const OilField& f, double x_face, double y_tip, double support);
 
+/// Where the loss modes are read (m): the float's face, the boom's trailing edge, the skirt tip's
+/// height, the still waterline and the design draft (the tip's depth at rest).
+struct BoomSection {
+  double x_face, x_trail, y_tip, waterline, design_draft;
+};
+
+/// The mode of the oil that passes under the skirt now (under_loss_mode): from the oil's
+/// fraction field (oil_fraction_field, cells of `cell`) over the band from two kernel supports in
+/// front of the face to the trailing edge, from a support below the tip to a support above the
+/// highest oil there; the face thickness as measure_slick reads it (nose threshold dx).
+FailureMode under_loss_state(const Particles& P, int carrier, const Kernel& K, double cell, double dx,
+                             const BoomSection& b);
+
 /// The towed boom has reached boom.x_end (the run ends there); false for a boom that is not towed.
 bool boom_reached_end(const Simulation& sim);
 
