@@ -259,6 +259,9 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
     // at the end: with a rising speed (boom.speed_ramp, current.speed_ramp), the speed it failed at
     j["failure_speed"] = oil.failed() ? json(sim.imposed_speed(oil.failure_time())) : json(nullptr);
     j["speed_at_end"] = sim.imposed_speed(sim.time());
+    // the same at first and gross loss (the loss-rate rule's times, whatever the case's rule)
+    j["first_loss_speed"] = oil.first_loss_time() >= 0 ? json(sim.imposed_speed(oil.first_loss_time())) : json(nullptr);
+    j["gross_loss_speed"] = oil.gross_loss_time() >= 0 ? json(sim.imposed_speed(oil.gross_loss_time())) : json(nullptr);
     if (const Boom* b = sim.boom()) {
       j["boom_mass"] = b->mass;
       j["boom_draft"] = b->draft;
