@@ -109,6 +109,11 @@ public:
   PointGrid(const std::vector<double>& x, const std::vector<double>& y, double cell,
             const std::vector<std::uint8_t>& use = {}, std::size_t max_cells = 0);
 
+  /// The cap on cells the searches beside the system's grid use for n indexed points: four cells a
+  /// point, and a million at least (a few MB), so that a few points spread over a long flume do not
+  /// make a grid of its whole area.
+  static std::size_t cell_cap(std::size_t n) { return 4 * n + (std::size_t{1} << 20); }
+
   bool empty() const { return idx_.empty(); }
   double cell() const { return cell_; }
   /// The lower left corner of the cells (one cell below and left of the lowest point) and the

@@ -156,7 +156,7 @@ void OilTracker::update(const Simulation& sim) {
       std::size_t n = 0;
       for (std::size_t j = 0; j < P.size(); ++j)
         if (P.is_fluid(j) && P.phase[j] != carrier_) oil[j] = 1, ++n;
-      oil_cells.emplace(P.x, P.y, support, oil, 4 * n + (1u << 20));
+      oil_cells.emplace(P.x, P.y, support, oil, PointGrid::cell_cap(n));
     }
     int near = 0;  // the oil particles other than i within the support
     oil_cells->for_each_within(P.x[i], P.y[i], support, [&](std::uint32_t j, double) { near += j != i; });

@@ -46,7 +46,7 @@ OilField oil_fraction_field(const Particles& P, int carrier, const Kernel& K, do
   std::vector<double> vol(P.size(), 0.0);
   for (std::size_t i = 0; i < P.size(); ++i)
     if (use[i]) vol[i] = P.mass[i] / P.rho[i];
-  const PointGrid g(P.x, P.y, r, use, 4 * n + (1u << 20));
+  const PointGrid g(P.x, P.y, r, use, PointGrid::cell_cap(n));
   for (int i = 0; i < f.nx; ++i)
     for (int j = 0; j < f.ny; ++j) {
       double oil = 0, fluid = 0;

@@ -240,7 +240,7 @@ void remove_overlaps(Particles& P, std::size_t first_solid, double dx) {
   std::vector<std::uint8_t> solid(n, 0);
   std::fill(solid.begin() + static_cast<std::ptrdiff_t>(first_solid), solid.end(), std::uint8_t{1});
   // cells of dx, fewer where the walls are sparse in their box (the same particles are found)
-  const PointGrid cells(P.x, P.y, dx, solid, 4 * (n - first_solid) + (1u << 20));
+  const PointGrid cells(P.x, P.y, dx, solid, PointGrid::cell_cap(n - first_solid));
   std::vector<std::uint8_t> drop(n, 0);
   for (std::size_t i = 0; i < first_solid; ++i)
     cells.for_each_candidate(P.x[i], P.y[i], [&](std::uint32_t j) {
