@@ -286,8 +286,9 @@ void expect_one_verdict(const Outputs& o, const std::string& kind, const std::st
     EXPECT_EQ(x.tow, tow);
   }
   // paper.md: the words in the boomsph column, the failure time in its own, agreement only with a verdict
-  ASSERT_EQ(o.md_cells.size(), 9u);
+  ASSERT_EQ(o.md_cells.size(), 10u);
   EXPECT_EQ(o.md_cells[3], banner_words);
+  EXPECT_EQ(o.md_cells[9], s.value("failure_rule", std::string("escaped_fraction")));  // the rule it is by
   if (kind == "failed") {
     EXPECT_NEAR(std::stod(o.md_cells[4]), s["failure_time"].get<double>(), 0.006);
   } else {
