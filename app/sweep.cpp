@@ -17,7 +17,11 @@
 #include "core/errors.hpp"
 #include "io/json_file.hpp"
 #include "io/output.hpp"
+#include "flume/oil.hpp"
+#include "flume/speed_ramp.hpp"
+#include "io/files.hpp"
 #include "post/bisect.hpp"
+#include "post/stepped.hpp"
 #include "post/sweep.hpp"
 #include "tools.hpp"
 #include "pool.hpp"
@@ -132,8 +136,11 @@ struct CriticalOpts {
   std::vector<std::string> sets;
   std::string method = "bisection";
   double lo = 0, hi = 0, tol = 0.02;
-  bool lo_given = false, hi_given = false;
+  bool lo_given = false, hi_given = false, settle_given = false;
   double ramp = 0.01;  // m/s^2, --method ramp
+  double step = kDefaultSpeedStep;  // m/s, --method stepped
+  double hold = kDefaultStepHold;  // s, --method stepped
+  double settle = -1;  // s, --method stepped; < 0: one hold
   int jobs = 1;
   bool force = false;
 };
@@ -426,11 +433,181 @@ int cmd_critical_ramp(const CriticalOpts& o, int threads_opt) {
   return converged ? 0 : 1;
 }
 
+/// `boomsph critical --method stepped` (ASTM F2084's stepped-speed test): one current-flume run
+/// whose target is a staircase (current.speed_step, flume/speed_ramp.hpp) from o.lo to o.hi by
+/// o.step, each speed held o.hold s once the boom has met the oil and o.settle s have passed; per
+/// step, over the last kStepReducedPart of its hold, the tow force, the net loss rate and the
+/// headwave; the first-loss and gross-loss speeds from failure.first_loss_rate and
+/// failure.gross_loss_rate. The run goes on to o.hi; the test stops at gross loss after it (the
+/// steps above it are not reported).
+int cmd_critical_stepped(const CriticalOpts& o, int threads_opt) {
+  Case base;
+  PoolJob job;
+  double t_end = 0, settle = 0;
+  SpeedRamp stairs;
+  try {
+    if (o.param == "boom.speed")
+      throw CaseError("--method stepped holds each speed for --hold seconds, which a towed boom's course is too short "
+                      "for: it steps a current flume's speed, --param current.speed (for a tow use --method ramp or "
+                      "bisection)");
+    if (o.param != "current.speed")
+      throw CaseError(fmt::format("--method stepped steps the current flume's speed: --param current.speed, not {}", o.param));
+    if (!(o.step > 0)) throw CaseError(fmt::format("--step must be positive (m/s; got {})", o.step));
+    if (!(o.hold > 0)) throw CaseError(fmt::format("--hold must be positive (s; got {})", o.hold));
+    if (o.settle_given && !(o.settle >= 0)) throw CaseError(fmt::format("--settle must be at least 0 (s; got {})", o.settle));
+    if (!(o.lo >= 0)) throw CaseError(fmt::format("--lo must be at least 0 (got {})", o.lo));
+    if (!(o.hi >= o.lo)) throw CaseError(fmt::format("--hi ({}) must be at least --lo ({})", o.hi, o.lo));
+    base = load_case(o.case_path, o.sets);
+    if (boom_is_towed(base))
+      throw CaseError(fmt::format("{}: the boom is towed (boom.speed or boom.speed_ramp): a towed boom's course is too "
+                                  "short for a stepped test, which holds each speed for --hold seconds; hold the boom "
+                                  "(boom.speed = 0) in a current flume, or use --method ramp or bisection",
+                                  o.case_path));
+    if (!base.current.enabled)
+      throw CaseError(fmt::format("{}: --method stepped needs a [current] (a current flume)", o.case_path));
+    if (base.current.speed_ramp > 0)
+      throw CaseError(fmt::format("{}: current.speed_ramp is a linear rise; the stepped test sets its own staircase "
+                                  "(remove it)", o.case_path));
+    settle = o.settle_given ? o.settle : o.hold;
+    stairs.base = o.lo, stairs.step = o.step, stairs.hold = o.hold, stairs.settle = settle, stairs.max = o.hi;
+    // time.end is only a cap: the run ends at the last hold's end; the case's own time.end is the
+    // allowance for the oil to reach the boom
+    t_end = base.t_end + settle + stairs.stairs() * o.hold;
+    job.sets = o.sets;
+    for (const std::string& kv : {fmt::format("current.speed={}", sweep_value_text(o.lo)),
+                                  fmt::format("current.speed_step={}", sweep_value_text(o.step)),
+                                  fmt::format("current.step_hold={}", sweep_value_text(o.hold)),
+                                  fmt::format("current.step_settle={}", sweep_value_text(settle)),
+                                  fmt::format("current.speed_max={}", sweep_value_text(o.hi)),
+                                  std::string("failure.end_run=false"), fmt::format("time.end={}", sweep_value_text(t_end))})
+      job.sets.push_back(kv);
+    base = load_case(o.case_path, job.sets);
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "boomsph: error: {}\n", e.what());
+    return 2;
+  }
+  if (launched_by_mpi() && env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1)) > 1) {
+    if (env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", 0)) != 0) return 0;
+    fmt::print("boomsph critical: under mpirun rank 0 makes the run; the other ranks leave\n");
+  }
+  const int threads = threads_opt > 0 ? threads_opt : threads_per_job(1);
+  job.name = sweep_run_name({"current.speed_stepped"}, {fmt::format("{}_from_{}_to_{}_hold_{}", sweep_value_text(o.step),
+                                                                     sweep_value_text(o.lo), sweep_value_text(o.hi),
+                                                                     sweep_value_text(o.hold))});
+  job.case_path = o.case_path;
+  job.dir = o.out + "/runs/" + job.name;
+  job.log = job.dir + ".log";
+  fs::create_directories(o.out + "/runs");
+  fmt::print("boomsph critical: current.speed of {} in steps of {} m/s from {} to {} m/s ({} steps), each held {} s once "
+             "the boom has met the oil and {} s have passed (time.end {} s at most), {} thread(s), into {}\n",
+             o.case_path, sweep_value_text(o.step), sweep_value_text(o.lo), sweep_value_text(o.hi), stairs.stairs(),
+             sweep_value_text(o.hold), sweep_value_text(settle), sweep_value_text(t_end), threads, o.out);
+  RunEstimate est;
+  try {
+    est = estimate_run(base);
+  } catch (const std::exception&) {
+  }
+  const JobState js = job_state(job, o.force);
+  const bool kept = js == JobState::Finished || js == JobState::Unstable;
+  const double speed = kept ? 0.0 : measure_speed(base, threads);
+  const PoolEstimate pe = estimate_pool({est}, {kept}, {js == JobState::Stopped ? run_simulated_time(job.dir) : 0.0}, 1,
+                                        threads, speed);
+  fmt::print("boomsph critical: it will take {}\n", pe.words);
+  Progress progress("boomsph critical", {{job.name, job.dir, est.simulated, pe.walls[0]}}, 1);
+  const std::vector<int> rcs = run_all({job}, 1, threads, o.force, &progress);
+  RunOutcome r = read_run_outcome(job.dir, rcs[0], base.failure.threshold);
+  r.values = {sweep_value_text(o.lo)};
+  fmt::print("    {}: {}\n", job.name, r.verdict_words());
+  std::vector<StepResult> steps;
+  std::string note;
+  try {
+    std::vector<double> speeds;
+    for (int k = 0; k < stairs.stairs(); ++k) speeds.push_back(stairs.stair_speed(k));
+    const std::string csv = job.dir + "/timeseries.csv";
+    steps = reduce_steps(read_step_rows(read_file(csv), csv), speeds, o.hold, kStepReducedPart);
+  } catch (const std::exception& e) {
+    note = e.what();
+  }
+  const FailureDef& fd = base.failure;
+  const int first = first_step_at_loss(steps, fd.first_loss_rate), gross = first_step_at_loss(steps, fd.gross_loss_rate);
+  const std::size_t reported = gross >= 0 ? static_cast<std::size_t>(gross) + 1 : steps.size();
+  const bool all_held = !steps.empty() && steps.size() == static_cast<std::size_t>(stairs.stairs()) && steps.back().complete;
+  const std::string stopped = gross >= 0 ? "gross_loss" : all_held ? "hi" : "run_end";
+  if (note.empty() && stopped == "run_end")
+    note = fmt::format("{}: {} (status {}, exit {}): the run ended before the hold at --hi", job.name, r.verdict_words(),
+                       r.status, r.exit_status);
+  auto speed_json = [&](int i) { return i >= 0 ? json(steps[static_cast<std::size_t>(i)].speed) : json(nullptr); };
+  auto froude_json = [&](int i) {
+    if (i < 0) return json(nullptr);
+    const double fr = densimetric_froude(base, steps[static_cast<std::size_t>(i)].speed);
+    return std::isfinite(fr) ? json(fr) : json(nullptr);
+  };
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json j;
+  j["param"] = o.param;
+  j["method"] = "stepped";
+  j["failure_rule"] = "loss_rate";
+  j["lo"] = o.lo;
+  j["hi"] = o.hi;
+  j["step"] = o.step;
+  j["hold"] = o.hold;
+  j["settle"] = settle;
+  j["reduced_part"] = kStepReducedPart;
+  j["loss_volume_column"] = kLossVolumeColumn;
+  j["first_loss_rate"] = fd.first_loss_rate;
+  j["gross_loss_rate"] = fd.gross_loss_rate;
+  j["case"] = fs::absolute(o.case_path).string();
+  j["overrides"] = o.sets;
+  j["first_loss_speed"] = speed_json(first);
+  j["gross_loss_speed"] = speed_json(gross);
+  j["first_loss_froude"] = froude_json(first);
+  j["gross_loss_froude"] = froude_json(gross);
+  j["stopped_at"] = stopped;
+  case_keys(j, base);
+  json sj = json::array();
+  for (std::size_t i = 0; i < reported; ++i) {
+    const StepResult& s = steps[i];
+    sj.push_back({{"speed", s.speed},
+                  {"tow_force", num(s.tow_force)},
+                  {"loss_rate", num(s.loss_rate)},
+                  {"head_thickness", num(s.head_thickness)},
+                  {"face_thickness", num(s.face_thickness)},
+                  {"contained_volume", num(s.contained_volume)},
+                  {"modes", s.modes},
+                  {"t_start", s.t_start},
+                  {"t_end", s.t_end},
+                  {"window_start", s.window_start},
+                  {"complete", s.complete}});
+  }
+  j["steps"] = sj;
+  if (!note.empty()) j["note"] = note;
+  j["runs"] = json::array({critical_run_json(r, o.lo)});
+  const std::vector<StepResult> shown(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(reported));
+  try {
+    write_file_atomic(o.out + "/critical.json", j.dump(2) + "\n");
+    std::string title = fs::path(o.case_path).stem().string() + ": stepped-speed test";
+    title += fmt::format("\nsteps of {} m/s from {} to {} m/s, each held {} s", sweep_value_text(o.step),
+                         sweep_value_text(o.lo), sweep_value_text(o.hi), sweep_value_text(o.hold));
+    if (!o.sets.empty()) title += " · --set " + joined(o.sets, " --set ");
+    write_stepped_png(shown, fd.first_loss_rate, fd.gross_loss_rate, title, o.out + "/stepped.png");
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "boomsph: file error: {}\n", e.what());
+    return 4;
+  }
+  auto words = [&](int i) { return i >= 0 ? fmt::format("{:.4g} m/s", steps[static_cast<std::size_t>(i)].speed) : std::string("not reached"); };
+  fmt::print("boomsph critical: {} steps; first loss {}, gross loss {} -> {}/critical.json, {}/stepped.png\n", reported,
+             words(first), words(gross), o.out, o.out);
+  if (!note.empty()) fmt::print("boomsph critical: note: {}\n", note);
+  if (pool_stop_signal()) return 128 + pool_stop_signal();
+  return steps.empty() ? 1 : 0;
+}
+
 int cmd_critical(const CriticalOpts& o, int threads_opt) {
   if (o.method == "ramp") return cmd_critical_ramp(o, threads_opt);
+  if (o.method == "stepped") return cmd_critical_stepped(o, threads_opt);
   Case base;
   try {
-    if (o.method != "bisection") throw CaseError(fmt::format("--method {}: bisection or ramp", o.method));
+    if (o.method != "bisection") throw CaseError(fmt::format("--method {}: bisection, ramp or stepped", o.method));
     if (!o.lo_given || !o.hi_given) throw CaseError("the bisection needs --lo and --hi");
     if (!(o.lo < o.hi)) throw CaseError("--lo must be below --hi");
     if (!(o.tol > 0)) throw CaseError("--tol must be positive");
@@ -628,28 +805,45 @@ void add_sweep_subcommands(CLI::App& app, int& threads) {
       ->required();
   g_crit_cmd->add_option("--method", c.method,
                          "bisection (default): runs at constant values, narrowing a bracket; ramp: one run whose speed "
-                         "rises at --ramp once the boom has met the oil, the answer the speed at which it fails")
-      ->check(CLI::IsMember({"bisection", "ramp"}));
+                         "rises at --ramp once the boom has met the oil, the answer the speed at which it fails; "
+                         "stepped: one current-flume run whose speed steps by --step from --lo to --hi, each held "
+                         "--hold s (ASTM F2084), the answers the first-loss and gross-loss speeds")
+      ->check(CLI::IsMember({"bisection", "ramp", "stepped"}));
   g_crit_cmd->add_option("--lo", c.lo,
-                         "Bisection: a value at which the boom contains the oil; ramp: the speed to start at (default 0.1)");
+                         "Bisection: a value at which the boom contains the oil; ramp, stepped: the speed to start at (default 0.1)");
   g_crit_cmd->add_option("--hi", c.hi,
-                         "Bisection: a value at which it fails; ramp: the run ends when the speed reaches it (default 1.5)");
+                         "Bisection: a value at which it fails; ramp: the run ends when the speed reaches it; stepped: the last "
+                         "step, held like the others (default 1.5)");
   g_crit_cmd->add_option("--ramp", c.ramp, "With --method ramp: how fast the speed rises, m/s per second (default 0.01)");
+  g_crit_cmd->add_option("--step", c.step,
+                         fmt::format("With --method stepped: the speed step, m/s (default {}, about 0.1 knot)", kDefaultSpeedStep));
+  g_crit_cmd->add_option("--hold", c.hold,
+                         fmt::format("With --method stepped: how long each speed is held, s (default {})", kDefaultStepHold));
+  g_crit_cmd->add_option("--settle", c.settle,
+                         "With --method stepped: the time the slick settles at --lo once the boom has met the oil, "
+                         "before the first hold, s (default: one --hold)");
   g_crit_cmd->add_option("--tol", c.tol, "Bisection: stop when the bracket is this narrow (default 0.02)");
   g_crit_cmd->add_option("--set", c.sets, "Override a value in every run: section.key=value");
   g_crit_cmd->add_option("--jobs", c.jobs, "Runs at once: that many points inside the bracket per round (default 1)")
       ->check(CLI::Range(1, 1024));
-  g_crit_cmd->add_option("--out,-o", c.out, "Output folder (runs/, critical.json)")->required();
+  g_crit_cmd->add_option("--out,-o", c.out, "Output folder (runs/, critical.json; stepped: stepped.png)")->required();
   g_crit_cmd->add_flag("--force", c.force, "Rerun every point (default: reuse finished runs)");
   g_crit_cmd->add_option("--threads", threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
   g_crit_cmd->footer(
       "Example: boomsph critical cases/paper/fig4-light.toml --param boom.speed --lo 0.1 --hi 1.0 --tol 0.02 --out crit-light\n"
       "         boomsph critical cases/current/light.toml --param current.speed --method ramp --ramp 0.01 --out crit-current\n"
+      "         boomsph critical cases/current/light.toml --param current.speed --method stepped --lo 0.3 --hi 0.8 --step 0.05 "
+      "--hold 10 --out stepped-light\n"
       "Writes DIR/critical.json: param, critical_value, bracket (the last contained and the first failed value with their "
       "runs), froude (U/sqrt(g D (1 - rho_oil/rho_water)), D the skirt tip's depth). An unstable run (exit 3) counts as "
       "failed when more than failure.threshold of the oil had escaped, else it has no verdict and the bisection stops. "
       "With --method ramp: critical_value is the speed when the boom failed (the run's summary.json failure_speed), with "
-      "method, ramp, lo, hi and failure_time; --tol and --jobs are not used. See docs/critical-speed.md.");
+      "method, ramp, lo, hi and failure_time; --tol and --jobs are not used. "
+      "With --method stepped (a boom held in a current flume, --param current.speed; a towed boom's course is too short): "
+      "first_loss_speed and gross_loss_speed, the lowest steps whose net loss rate (m^2/s per metre, over the last half "
+      "of the hold) reaches failure.first_loss_rate and failure.gross_loss_rate, their Froude numbers, and steps (speed, "
+      "tow_force, loss_rate, head_thickness, face_thickness, contained_volume, modes), up to gross loss; DIR/stepped.png "
+      "plots the loss rate and the tow force against the speed. See docs/critical-speed.md.");
 }
 
 int run_sweep_subcommands(int threads) {
@@ -658,7 +852,8 @@ int run_sweep_subcommands(int threads) {
     CriticalOpts o = g_crit;
     o.lo_given = g_crit_cmd->count("--lo") > 0;
     o.hi_given = g_crit_cmd->count("--hi") > 0;
-    if (o.method == "ramp") {
+    o.settle_given = g_crit_cmd->count("--settle") > 0;
+    if (o.method == "ramp" || o.method == "stepped") {
       if (!o.lo_given) o.lo = 0.1;
       if (!o.hi_given) o.hi = 1.5;
     }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/archive.hpp"
 #include "core/errors.hpp"
 #include "core/system.hpp"
 #include "flume/boom.hpp"
@@ -121,4 +122,41 @@ TEST(CurrentFlume, CaseKeysAreChecked) {
   EXPECT_THROW(tiny({"domain.min=[0,0]", "domain.max=[6,1]"}), CaseError);        // it sets its own domain
   EXPECT_THROW(tiny({"time.scheme=\"verlet\"", "physics.kernel_correction=false", "physics.smagorinsky_cs=0"}),
                CaseError);  // the sink removes particles
+}
+
+// The stepped-speed test's staircase (current.speed_step): it starts when the boom meets the oil
+// (at the first step: the slick lies against it); the target holds each speed, steps up, and the
+// rise has reached its max once the last hold has ended; a checkpoint carries its start.
+TEST(CurrentFlume, StaircaseTargetStepsFromTheContactAndEndsAfterTheLastHold) {
+  const Case c = tiny({"current.speed_step=0.1", "current.step_hold=0.4", "current.step_settle=0.2",
+                       "current.speed_max=0.5"});
+  Simulation sim(c);
+  ASSERT_TRUE(sim.speed_rise_pending());
+  sim.step();
+  const double t0 = sim.current()->speed_rise_start();
+  ASSERT_GE(t0, 0.0) << "the slick lies against the boom: the staircase starts at the first step";
+  EXPECT_FALSE(sim.speed_rise_pending());
+  const SpeedRamp& r = sim.current()->speed_ramp();
+  EXPECT_EQ(r.stairs(), 3);
+  ArchiveWriter w;
+  sim.save(w);
+  Simulation resumed(c);
+  ArchiveReader rd{w.buf};
+  resumed.load(rd);
+  EXPECT_EQ(resumed.current()->speed_rise_start(), t0);
+  std::vector<double> seen;
+  while (!sim.speed_max_reached()) {
+    ASSERT_LT(sim.time(), t0 + 1.5) << "the staircase did not end after its last hold";
+    const double t = sim.time(), u = sim.current()->target(t);
+    if (t > 0.5) {  // after the start-up: one of the stairs, the right one
+      const double expect = t < t0 + 0.6 ? 0.3 : t < t0 + 1.0 ? 0.4 : 0.5;
+      EXPECT_NEAR(u, expect, 1e-12) << "t = " << t;
+    }
+    if (seen.empty() || seen.back() != u) seen.push_back(u);
+    sim.step();
+  }
+  EXPECT_GE(sim.time(), t0 + 1.4);
+  EXPECT_NEAR(seen.back(), 0.5, 1e-12);
+  // the water follows the last stair
+  EXPECT_NEAR(sim.current()->mean_speed(), 0.5, 0.05);
 }

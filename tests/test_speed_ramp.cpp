@@ -200,3 +200,100 @@ TEST(SpeedRamp, CaseKeysAreChecked) {
   EXPECT_THROW(parse_case(flume + "speed_ramp = 0.01\nspeed_max = 0.2\n", "below.toml"), CaseError);
   EXPECT_THROW(parse_case(flume + "speed_ramp = -0.01\n", "negative.toml"), CaseError);
 }
+
+// The staircase of the stepped-speed test: base, then base + step, ... each held `hold` seconds
+// (the first one `settle` more, from t_rise), the last stair at max; the run's end is the last
+// hold's end.
+TEST(SpeedRamp, StaircaseHoldsEachSpeedThenStepsUpToTheMax) {
+  SpeedRamp r;
+  r.base = 0.3, r.startup = 2.0, r.step = 0.05, r.hold = 10.0, r.settle = 5.0, r.max = 0.42;
+  ASSERT_EQ(r.stairs(), 4);  // 0.3, 0.35, 0.4 and 0.42 (max, off the grid)
+  EXPECT_DOUBLE_EQ(r.stair_speed(0), 0.3);
+  EXPECT_DOUBLE_EQ(r.stair_speed(1), 0.35);
+  EXPECT_DOUBLE_EQ(r.stair_speed(3), 0.42);
+  const double t0 = 1.0;  // the boom met the oil during the start-up
+  EXPECT_DOUBLE_EQ(r.speed(1.5, t0), 0.225);  // the start-up: 0.3 t / 2
+  EXPECT_EQ(r.stair(0.5, t0), -1);
+  EXPECT_EQ(r.stair(3.0, -1), -1);  // not started: the base speed
+  EXPECT_DOUBLE_EQ(r.speed(40.0, -1), 0.3);
+  EXPECT_FALSE(r.at_max(100.0, -1));
+  // the first stair: settle + hold from t0
+  EXPECT_DOUBLE_EQ(r.speed(t0 + 15.0 - 1e-9, t0), 0.3);
+  EXPECT_EQ(r.stair(t0 + 15.0 - 1e-9, t0), 0);
+  EXPECT_DOUBLE_EQ(r.stair_end(0, t0), t0 + 15.0);
+  EXPECT_NEAR(r.speed(t0 + 15.0 + 1e-9, t0), 0.35, 1e-12);
+  EXPECT_NEAR(r.speed(t0 + 34.0, t0), 0.40, 1e-12);
+  EXPECT_DOUBLE_EQ(r.speed(t0 + 36.0, t0), 0.42);
+  EXPECT_FALSE(r.at_max(t0 + 36.0, t0)) << "at max, but its hold has not ended";
+  EXPECT_DOUBLE_EQ(r.stair_end(3, t0), t0 + 45.0);
+  EXPECT_FALSE(r.at_max(t0 + 45.0 - 1e-9, t0));
+  EXPECT_TRUE(r.at_max(t0 + 45.0, t0));
+  EXPECT_EQ(r.stair(t0 + 80.0, t0), 3);  // past its end the last stair stays
+  EXPECT_DOUBLE_EQ(r.speed(t0 + 80.0, t0), 0.42);
+  // a max on the grid is the last grid stair; one a hair above it is too (no stair of 1e-12 m/s)
+  r.max = 0.45;
+  EXPECT_EQ(r.stairs(), 4);
+  r.max = 0.45 + 1e-12;
+  EXPECT_EQ(r.stairs(), 4);
+  r.max = 0.3;
+  EXPECT_EQ(r.stairs(), 1);
+  // no max: it does not end
+  r.max = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(r.stairs(), 0);
+  EXPECT_NEAR(r.speed(t0 + 15.0 + 100.0, t0), 0.3 + 11 * 0.05, 1e-12);  // stair 11 starts at t0 + 5 + 110
+  EXPECT_FALSE(r.at_max(1e6, t0));
+}
+
+TEST(SpeedRamp, StaircaseDistanceIsTheIntegralOfItsSpeedAndItsSlopeOnlyTheStartUps) {
+  SpeedRamp r;
+  r.base = 0.3, r.startup = 2.0, r.step = 0.05, r.hold = 1.0, r.settle = 0.5, r.max = 0.42;
+  // a staircase that starts during the start-up (its first steps are on the start-up's speed,
+  // capped at max), one after it; with and without a max
+  for (const double mx : {0.42, std::numeric_limits<double>::infinity()}) {
+    r.max = mx;
+    for (const double t_rise : {-1.0, 0.1, 3.0})
+      for (const double t : {0.3, 1.7, 2.5, 5.2, 9.0})
+        // the midpoint rule is off by up to step * (t / 200000) / 2 at each jump (at most 4 here)
+        EXPECT_NEAR(r.distance(t, t_rise), numeric_distance(r, t, t_rise), 5e-6)
+            << "t = " << t << ", rise at " << t_rise << ", max " << mx;
+  // one by hand: rise at 3 (after the start-up), t = 5.2: 0.3 m/s throughout, plus 0.05 from
+  // 4.5 to 5.2 and another 0.05 from 5.2 on (the second jump is at 3 + 0.5 + 2 = 5.5: not yet)
+  r.max = 0.42;
+  EXPECT_NEAR(r.distance(5.2, 3.0), 0.3 * (0.5 * 2.0 + 3.2) + 0.05 * 0.7, 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(r.slope(1.0, 0.1), 0.15);  // the start-up's 0.3 / 2
+  EXPECT_EQ(r.slope(5.0, 0.1), 0.0);          // the steps are jumps, not fed forward
+}
+
+// [current]'s staircase keys: speed_step with step_hold (and step_settle), not with speed_ramp;
+// speed_max ends it.
+TEST(SpeedRamp, StaircaseCaseKeysAreChecked) {
+  const std::string base = "[resolution]\ndx = 0.1\n[[phases]]\nname = \"water\"\nrho0 = 1000.0\n[time]\nend = 1.0\n"
+                           "[flume]\nlength = 6.0\ndepth = 0.6\nwall_height = 1.0\n[current]\nspeed = 0.3\n";
+  const Case c = parse_case(base + "speed_step = 0.05\nstep_hold = 8\nstep_settle = 3\nspeed_max = 0.5\n", "ok.toml");
+  EXPECT_DOUBLE_EQ(c.current.speed_step, 0.05);
+  EXPECT_DOUBLE_EQ(c.current.step_hold, 8.0);
+  EXPECT_DOUBLE_EQ(c.current.step_settle, 3.0);
+  EXPECT_DOUBLE_EQ(c.current.speed_max, 0.5);
+  EXPECT_DOUBLE_EQ(parse_case(base + "speed_step = 0.05\nstep_hold = 8\n", "no-settle.toml").current.step_settle, 0.0);
+  auto refused = [&](const std::string& keys, const std::string& words) {
+    try {
+      parse_case(base + keys, "bad.toml");
+      ADD_FAILURE() << "accepted: " << keys;
+    } catch (const CaseError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("bad.toml"), std::string::npos) << m;
+      EXPECT_NE(m.find(words), std::string::npos) << m;
+    }
+  };
+  refused("speed_step = 0.05\n", "current.step_hold");                      // no hold
+  refused("step_hold = 8\n", "current.speed_step > 0");                    // a hold without steps
+  refused("step_settle = 8\n", "current.speed_step > 0");
+  refused("speed_step = 0\nstep_hold = 8\n", "current.speed_step");       // no step
+  refused("speed_step = -0.1\nstep_hold = 8\n", "current.speed_step");
+  refused("speed_step = 0.05\nstep_hold = 0\n", "current.step_hold");      // no hold
+  refused("speed_step = 0.05\nstep_hold = 8\nstep_settle = -1\n", "current.step_settle");
+  refused("speed_step = 0.05\nstep_hold = 8\nspeed_ramp = 0.01\n", "give one of them");
+  refused("speed_step = 0.05\nstep_hold = 8\nspeed_max = 0.2\n", "current.speed_max");  // below speed
+  refused("speed_max = 0.5\n", "current.speed_ramp");  // neither a rise nor a staircase
+}

@@ -141,6 +141,12 @@ struct CurrentDef {
   double ramp = 2.0;         // s: the target rises linearly from 0 to speed over it
   double speed_ramp = 0;     // m/s^2: once the boom has met the oil, the target rises at this rate
   double speed_max = std::numeric_limits<double>::infinity();  // with speed_ramp: the run ends there
+  // the stepped-speed test (flume/speed_ramp.hpp, the staircase): once the boom has met the oil
+  // and step_settle has passed, the target holds each speed for step_hold, then steps up by
+  // speed_step, up to speed_max, where the run ends at the hold's end; 0: no staircase
+  double speed_step = 0;     // m/s
+  double step_hold = 0;      // s
+  double step_settle = 0;    // s
   double gain_p = 2.0;       // 1/s: acceleration per m/s of speed error
   double gain_i = 1.0;       // 1/s^2: acceleration per m of integrated speed error
   double sink_x = -1;        // oil beyond this x is removed; < 0: no sink

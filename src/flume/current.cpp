@@ -14,6 +14,9 @@ Current::Current(const CurrentDef& def, int carrier, const RigidBody* held)
   ramp_.startup = def.ramp;
   ramp_.rate = def.speed_ramp;
   ramp_.max = def.speed_max;
+  ramp_.step = def.speed_step;
+  ramp_.hold = def.step_hold;
+  ramp_.settle = def.step_settle;
 }
 
 void Current::forces(System& S) {
@@ -44,7 +47,7 @@ void Current::forces(System& S) {
 }
 
 void Current::begin_speed_rise(double t) {
-  if (def_.speed_ramp > 0 && t_rise_ < 0) t_rise_ = t;
+  if ((def_.speed_ramp > 0 || def_.speed_step > 0) && t_rise_ < 0) t_rise_ = t;
 }
 
 void Current::save(ArchiveWriter& w) const {

@@ -27,12 +27,15 @@ public:
   void save(ArchiveWriter& w) const override;
   void load(ArchiveReader& r) override;
 
-  /// With current.speed_ramp > 0: the target starts to rise at time t (the first call counts).
+  /// With current.speed_ramp > 0 (or current.speed_step > 0, the staircase): the target starts to
+  /// rise at time t (the first call counts).
   void begin_speed_rise(double t);
   double speed_rise_start() const { return t_rise_; }
   /// The target mean speed at time t (m/s).
   double target(double t) const { return ramp_.speed(t, t_rise_); }
   bool at_speed_max(double t) const { return ramp_.at_max(t, t_rise_); }
+  /// The target's speed profile (current.*: the start-up, the rise or the staircase).
+  const SpeedRamp& speed_ramp() const { return ramp_; }
   /// The water's mean x-velocity and the acceleration the controller applied, at its last call.
   double mean_speed() const { return mean_; }
   double acceleration() const { return accel_; }

@@ -269,7 +269,8 @@ double choose_sound_speed(const Case& c, const Particles& P) {
     umax = std::max(umax, c.boom.speed_max);
   if (c.current.enabled) {
     umax = std::max(umax, c.current.speed);
-    if (c.current.speed_ramp > 0 && std::isfinite(c.current.speed_max)) umax = std::max(umax, c.current.speed_max);
+    if ((c.current.speed_ramp > 0 || c.current.speed_step > 0) && std::isfinite(c.current.speed_max))
+      umax = std::max(umax, c.current.speed_max);
   }
   if (c.wavemaker.enabled)
     umax = std::max(umax, std::abs(c.wavemaker.amplitude_deg) * std::numbers::pi / 180.0 * 2.0 * std::numbers::pi /
@@ -483,7 +484,8 @@ void Simulation::step(double dt_cap) {
 
 bool Simulation::speed_rise_pending() const {
   return (boom_ && case_.boom.speed_ramp > 0 && boom_->speed_rise_start() < 0) ||
-         (current_ && case_.current.speed_ramp > 0 && current_->speed_rise_start() < 0);
+         (current_ && (case_.current.speed_ramp > 0 || case_.current.speed_step > 0) &&
+          current_->speed_rise_start() < 0);
 }
 
 void Simulation::begin_speed_rise(double t) {

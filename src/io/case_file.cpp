@@ -318,11 +318,12 @@ void require_flume(const Section& s, const Case& c, const char* name) {
 
 /// The speed that rises once the boom meets the oil (a rising tow, boom.*, or a rising current,
 /// current.*; `what` is "tow" or "current"): speed_ramp, and speed_max, where it ends, which needs
-/// speed_ramp > 0 and is at least `speed`.
-void read_rising_speed(Section& s, const char* what, double speed, double& speed_ramp, double& speed_max) {
+/// speed_ramp > 0 (or `stepped`: a staircase, current.speed_step) and is at least `speed`.
+void read_rising_speed(Section& s, const char* what, double speed, double& speed_ramp, double& speed_max,
+                       bool stepped = false) {
   speed_ramp = s.in_range("speed_ramp", 0.0, 0.0, 100.0);
   if (!s.has("speed_max")) return;
-  if (!(speed_ramp > 0))
+  if (!(speed_ramp > 0) && !stepped)
     s.fail("speed_max", fmt::format("is the speed at which a rising {} ends: it needs {} > 0", what,
                                     s.key_path("speed_ramp")));
   speed_max = s.in_range("speed_max", 0.0, 0.0, 20.0);
@@ -786,7 +787,25 @@ void read_current(Section& top, Case& c) {
     c.periodic_x = true;
     k.speed = s.in_range("speed", 0.5, 0.0, 20.0);
     k.ramp = s.nonneg("ramp", 2.0);
-    read_rising_speed(s, "current", k.speed, k.speed_ramp, k.speed_max);
+    // the staircase (the stepped-speed test): speed_step, step_hold, step_settle
+    if (s.has("speed_step")) {
+      k.speed_step = s.in_range("speed_step", 0.0, 0.0, 20.0);
+      if (!(k.speed_step > 0)) s.fail("speed_step", fmt::format("must be > 0 (got {})", k.speed_step));
+      if (s.has("speed_ramp"))
+        s.fail("speed_step", fmt::format("a staircase (speed_step) and a linear rise ({}): give one of them",
+                                         s.key_path("speed_ramp")));
+      if (!s.has("step_hold"))
+        s.fail_section(fmt::format("missing required key '{}' (each step's hold, s; it goes with {})",
+                                   s.key_path("step_hold"), s.key_path("speed_step")));
+      k.step_hold = s.num_req("step_hold");
+      if (!(k.step_hold > 0)) s.fail("step_hold", fmt::format("must be > 0 s (got {})", k.step_hold));
+      k.step_settle = s.nonneg("step_settle", 0.0);
+    } else {
+      for (const char* key : {"step_hold", "step_settle"})
+        if (s.has(key))
+          s.fail(key, fmt::format("belongs to a staircase: it needs {} > 0", s.key_path("speed_step")));
+    }
+    read_rising_speed(s, "current", k.speed, k.speed_ramp, k.speed_max, k.speed_step > 0);
     k.gain_p = s.in_range("gain_p", 2.0, 0.0, 1e3);
     k.gain_i = s.in_range("gain_i", 1.0, 0.0, 1e3);
     // by default halfway from the boom to the flume's end
@@ -795,6 +814,8 @@ void read_current(Section& top, Case& c) {
     if (s.has("sink_x")) k.sink_x = s.in_range("sink_x", 0.0, 0.0, L);
     if (c.boom.enabled && c.boom.speed_ramp > 0 && k.speed_ramp > 0)
       s.fail("speed_ramp", "a rising current with a rising tow (boom.speed_ramp): give one of them");
+    if (c.boom.enabled && c.boom.speed_ramp > 0 && k.speed_step > 0)
+      s.fail("speed_step", "a stepped current with a rising tow (boom.speed_ramp): give one of them");
   }
   s.finish();
 }

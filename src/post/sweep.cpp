@@ -289,13 +289,6 @@ void fraction_colour(double f, double threshold, double& r, double& g, double& b
   b = 1.0 - 0.75 * a - 0.1 * c;
 }
 
-void text_at(cairo_t* cr, const std::string& s, double x, double y, double anchor_x = 0.5) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - anchor_x * e.x_advance, y + 0.35 * e.height);
-  cairo_show_text(cr, s.c_str());
-}
-
 }  // namespace
 
 void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunOutcome>& runs, double threshold,
