@@ -536,7 +536,9 @@ int cmd_critical_stepped(const CriticalOpts& o, int threads_opt) {
   if (note.empty() && stopped == "run_end")
     note = fmt::format("{}: {} (status {}, exit {}): the run ended before the hold at --hi", job.name, r.verdict_words(),
                        r.status, r.exit_status);
-  auto speed_json = [&](int i) { return i >= 0 ? json(steps[static_cast<std::size_t>(i)].speed) : json(nullptr); };
+  auto speed_json = [&](int i) {
+    return i >= 0 ? json(std::stod(sweep_value_text(steps[static_cast<std::size_t>(i)].speed))) : json(nullptr);
+  };
   auto froude_json = [&](int i) {
     if (i < 0) return json(nullptr);
     const double fr = densimetric_froude(base, steps[static_cast<std::size_t>(i)].speed);
@@ -567,7 +569,8 @@ int cmd_critical_stepped(const CriticalOpts& o, int threads_opt) {
   json sj = json::array();
   for (std::size_t i = 0; i < reported; ++i) {
     const StepResult& s = steps[i];
-    sj.push_back({{"speed", s.speed},
+    // the speed as the staircase's text gives it (0.6, not 0.6000000000000001)
+    sj.push_back({{"speed", std::stod(sweep_value_text(s.speed))},
                   {"tow_force", num(s.tow_force)},
                   {"loss_rate", num(s.loss_rate)},
                   {"head_thickness", num(s.head_thickness)},

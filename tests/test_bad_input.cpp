@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "test_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -342,3 +344,40 @@ TEST(BadInput, RunRefusesFolderHoldingAnotherRun) {
 }
 
 }  // namespace
+
+// `boomsph critical --method stepped`: a key other than current.speed, a towed boom (its course is
+// too short to hold each speed), a case without [current], and --step, --hold, --settle, --lo and
+// --hi out of range are refused with exit 2 and a message naming them, before anything runs.
+TEST(BadInput, CriticalSteppedOptions) {
+  const fs::path tmp = scratch("stepped");
+  const fs::path held = tmp / "current.toml", towed = tmp / "towed.toml", plain = tmp / "plain.toml";
+  std::string text = tu::kTinyCurrentFlume;
+  std::ofstream(held) << text;
+  text.replace(text.find("speed = 0.0"), 11, "speed = 0.3\nx_end = 0.5");
+  std::ofstream(towed) << text;
+  std::ofstream(plain) << kTinyCase;
+  for (const fs::path& f : {held, towed, plain})
+    ASSERT_EQ(boomsph("check " + quote(f.string())).status, 0) << f << " must be valid";
+  const fs::path out = tmp / "out";
+  const std::string s = " --method stepped --out " + quote(out.string());
+  const std::string h = quote(held.string());
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {h + " --param boom.skirt_angle", "--param current.speed, not boom.skirt_angle"},
+      {h + " --param boom.speed", "towed boom's course is too short"},
+      {quote(towed.string()) + " --param current.speed", "towed boom's course is too short"},
+      {quote(plain.string()) + " --param current.speed", "needs a [current]"},
+      {h + " --param current.speed --step 0", "--step must be positive"},
+      {h + " --param current.speed --step -0.05", "--step must be positive"},
+      {h + " --param current.speed --hold 0", "--hold must be positive"},
+      {h + " --param current.speed --settle -1", "--settle must be at least 0"},
+      {h + " --param current.speed --lo 0.5 --hi 0.2", "--hi (0.2) must be at least --lo (0.5)"},
+      {h + " --param current.speed --lo -0.1", "--lo must be at least 0"}};
+  for (const auto& [args, words] : cases) {
+    const Result r = boomsph("critical " + args + s);
+    expect_refused(r, "boomsph critical " + args);
+    EXPECT_NE(r.err.find("boomsph: error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(words), std::string::npos) << args << ":\n" << r.err;
+  }
+  EXPECT_TRUE(empty_or_absent(out));
+  fs::remove_all(tmp);
+}

@@ -1,6 +1,6 @@
 // The current flume through the command: a run stopped and resumed ends bit-identical to an
 // uninterrupted one (with the sink's removals on both sides of the stop), and `boomsph critical`
-// varies current.speed by bisection and by a ramp of the controller's target.
+// varies current.speed by bisection, by a ramp of the controller's target and by its staircase.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -121,6 +121,77 @@ TEST(Current, CriticalCurrentSpeedByBisectionAndRamp) {
       EXPECT_NEAR(r[static_cast<std::size_t>(sp)], r[static_cast<std::size_t>(tg)], 0.1);
     }
   }
+  fs::remove_all(d);
+  fs::remove(cs);
+}
+
+// --method stepped (ASTM F2084's stepped-speed test) on the tiny current flume: one run whose
+// target holds 0.2, 0.4, ... 1.0 m/s for 1 s each after a settling of 0.5 s from the contact (the
+// first step); the steps' speeds are the target's, the run ends at the last hold's end, the
+// first-loss and gross-loss speeds are the lowest steps whose loss rate reaches the case's rates,
+// the steps stop at gross loss, the oil still contained only falls; stepped.png is drawn.
+TEST(Current, CriticalCurrentSpeedStepped) {
+  const std::string d = vt::temp_dir("current-stepped");
+  const std::string cs = vt::temp_dir("current-stepped-case") + ".toml";
+  std::string text = kFront;
+  text.replace(text.find("[output]\npictures = []"), 22, "[output]\npictures = []\nsnapshots = false");
+  tu::put(cs, text);
+  ASSERT_EQ(vt::boomsph("--threads 1 critical " + cs +
+                        " --param current.speed --method stepped --lo 0.2 --hi 1.0 --step 0.2 --hold 1 --settle 0.5 --out " + d),
+            0);
+  const auto j = read_json(d + "/critical.json");
+  EXPECT_EQ(j["method"], "stepped");
+  EXPECT_EQ(j["failure_rule"], "loss_rate");
+  EXPECT_DOUBLE_EQ(j["step"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(j["hold"].get<double>(), 1.0);
+  const auto& steps = j["steps"];
+  ASSERT_GE(steps.size(), 2u) << j.dump(2);
+  const std::string run = d + "/" + j["runs"][0]["run"].get<std::string>();
+  const vt::Csv t = vt::read_csv(run + "/timeseries.csv");
+  const int tc = t.col("t"), tg = t.col("current_target");
+  ASSERT_GE(tg, 0);
+  // the run: from the contact at the first step, 0.5 s + 5 holds of 1 s (0.2 .. 1.0 m/s)
+  const double t_last = t.rows.back()[static_cast<std::size_t>(tc)];
+  EXPECT_GE(t_last, 5.5);
+  EXPECT_LT(t_last, 5.5 + 0.15);
+  EXPECT_NEAR(t.rows.back()[static_cast<std::size_t>(tg)], 1.0, 1e-9);
+  const double first_rate = 0.002, gross_rate = 0.02;  // failure.first_loss_rate, gross_loss_rate by default
+  int first = -1, gross = -1;
+  double contained = 1e300;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const auto& st = steps[k];
+    SCOPED_TRACE(k);
+    EXPECT_NEAR(st["speed"].get<double>(), 0.2 + 0.2 * static_cast<double>(k), 1e-12);
+    // every row of the step is at its speed, from the start-up's end (0.5 s) on
+    for (const auto& r : t.rows) {
+      const double tt = r[static_cast<std::size_t>(tc)];
+      if (tt >= st["t_start"].get<double>() && tt <= st["t_end"].get<double>()) {
+        EXPECT_NEAR(r[static_cast<std::size_t>(tg)], st["speed"].get<double>(), 1e-9) << "t = " << tt;
+      }
+    }
+    EXPECT_NEAR(st["t_end"].get<double>(), 0.5 + static_cast<double>(k + 1), 0.11);
+    EXPECT_TRUE(st["complete"].get<bool>());
+    EXPECT_TRUE(st["modes"].is_array());
+    const double rate = st["loss_rate"].get<double>();
+    EXPECT_GE(rate, 0.0);
+    if (first < 0 && rate >= first_rate) first = static_cast<int>(k);
+    if (gross < 0 && rate >= gross_rate) gross = static_cast<int>(k);
+    EXPECT_LE(st["contained_volume"].get<double>(), contained + 1e-12) << "the slick is not topped up";
+    contained = st["contained_volume"].get<double>();
+    EXPECT_TRUE(st["tow_force"].is_number());
+  }
+  ASSERT_GE(first, 0) << "the short float loses oil at 1 m/s: " << j.dump(2);
+  EXPECT_DOUBLE_EQ(j["first_loss_speed"].get<double>(), steps[static_cast<std::size_t>(first)]["speed"].get<double>());
+  EXPECT_TRUE(j["first_loss_froude"].is_number());
+  if (gross >= 0) {
+    EXPECT_DOUBLE_EQ(j["gross_loss_speed"].get<double>(), steps[static_cast<std::size_t>(gross)]["speed"].get<double>());
+    EXPECT_EQ(static_cast<int>(steps.size()), gross + 1) << "the test stops at gross loss";
+    EXPECT_EQ(j["stopped_at"], "gross_loss");
+  } else {
+    EXPECT_TRUE(j["gross_loss_speed"].is_null());
+    EXPECT_EQ(steps.size(), 5u);
+  }
+  EXPECT_TRUE(fs::exists(d + "/stepped.png"));
   fs::remove_all(d);
   fs::remove(cs);
 }
