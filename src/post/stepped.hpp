@@ -15,8 +15,10 @@ namespace boomsph {
 inline constexpr const char* kLossVolumeColumn = "oil_escaped";
 
 /// The default hold of each step (s, --hold): long enough for the headwave to become steady
-/// after a step (measured on cases/current/light.toml, docs/critical-speed.md).
-inline constexpr double kDefaultStepHold = 10.0;
+/// after a step: on cases/current/light.toml at dx = 0.094 the headwave (slick_head_thickness,
+/// 1-s means) is steady from about 8 s after a step from 0.3 to 0.4 m/s, so the last half of a
+/// 16-s hold is past the transient.
+inline constexpr double kDefaultStepHold = 16.0;
 /// The default step (m/s, --step): about 0.1 knot.
 inline constexpr double kDefaultSpeedStep = 0.05;
 
