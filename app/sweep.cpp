@@ -602,7 +602,8 @@ int cmd_critical_stepped(const CriticalOpts& o, int threads_opt) {
              words(first), words(gross), o.out, o.out);
   if (!note.empty()) fmt::print("boomsph critical: note: {}\n", note);
   if (pool_stop_signal()) return 128 + pool_stop_signal();
-  return steps.empty() ? 1 : 0;
+  // 0: the test ended at gross loss or held --hi; 1: the run ended before (unstable, stopped)
+  return stopped == "run_end" ? 1 : 0;
 }
 
 int cmd_critical(const CriticalOpts& o, int threads_opt) {
@@ -802,9 +803,10 @@ void add_sweep_subcommands(CLI::App& app, int& threads) {
   auto& c = g_crit;
   g_crit_cmd = app.add_subcommand(
       "critical", "Find the value of one key (e.g. boom.speed) at which the boom starts to fail: by bisection, or in one "
-                  "run whose speed rises");
+                  "run whose speed rises or (a current flume) steps up");
   g_crit_cmd->add_option("case", c.case_path, "Case file")->required()->check(CLI::ExistingFile);
-  g_crit_cmd->add_option("--param", c.param, "The key to vary (e.g. boom.speed; with --method ramp: boom.speed or current.speed)")
+  g_crit_cmd->add_option("--param", c.param, "The key to vary (e.g. boom.speed; with --method ramp: boom.speed or current.speed; with --method "
+                         "stepped: current.speed)")
       ->required();
   g_crit_cmd->add_option("--method", c.method,
                          "bisection (default): runs at constant values, narrowing a bracket; ramp: one run whose speed "
@@ -823,8 +825,8 @@ void add_sweep_subcommands(CLI::App& app, int& threads) {
   g_crit_cmd->add_option("--hold", c.hold,
                          fmt::format("With --method stepped: how long each speed is held, s (default {})", kDefaultStepHold));
   g_crit_cmd->add_option("--settle", c.settle,
-                         "With --method stepped: the time the slick settles at --lo once the boom has met the oil, "
-                         "before the first hold, s (default: one --hold)");
+                         "With --method stepped: the time the slick settles at --lo once the boom has met the oil (in "
+                         "the current flume: the first step), before the first hold, s (default: one --hold)");
   g_crit_cmd->add_option("--tol", c.tol, "Bisection: stop when the bracket is this narrow (default 0.02)");
   g_crit_cmd->add_option("--set", c.sets, "Override a value in every run: section.key=value");
   g_crit_cmd->add_option("--jobs", c.jobs, "Runs at once: that many points inside the bracket per round (default 1)")
@@ -835,8 +837,8 @@ void add_sweep_subcommands(CLI::App& app, int& threads) {
   g_crit_cmd->footer(
       "Example: boomsph critical cases/paper/fig4-light.toml --param boom.speed --lo 0.1 --hi 1.0 --tol 0.02 --out crit-light\n"
       "         boomsph critical cases/current/light.toml --param current.speed --method ramp --ramp 0.01 --out crit-current\n"
-      "         boomsph critical cases/current/light.toml --param current.speed --method stepped --lo 0.3 --hi 0.8 --step 0.05 "
-      "--hold 10 --out stepped-light\n"
+      "         boomsph critical cases/current/light.toml --param current.speed --method stepped --lo 0.4 --hi 0.7 --step 0.05 "
+      "--hold 16 --settle 20 --out stepped-light\n"
       "Writes DIR/critical.json: param, critical_value, bracket (the last contained and the first failed value with their "
       "runs), froude (U/sqrt(g D (1 - rho_oil/rho_water)), D the skirt tip's depth). An unstable run (exit 3) counts as "
       "failed when more than failure.threshold of the oil had escaped, else it has no verdict and the bisection stops. "
@@ -845,8 +847,10 @@ void add_sweep_subcommands(CLI::App& app, int& threads) {
       "With --method stepped (a boom held in a current flume, --param current.speed; a towed boom's course is too short): "
       "first_loss_speed and gross_loss_speed, the lowest steps whose net loss rate (m^2/s per metre, over the last half "
       "of the hold) reaches failure.first_loss_rate and failure.gross_loss_rate, their Froude numbers, and steps (speed, "
-      "tow_force, loss_rate, head_thickness, face_thickness, contained_volume, modes), up to gross loss; DIR/stepped.png "
-      "plots the loss rate and the tow force against the speed. See docs/critical-speed.md.");
+      "tow_force, loss_rate, head_thickness, face_thickness, contained_volume, modes), up to gross loss (the run goes on "
+      "to --hi; the steps above gross loss are left out after it); the slick is not topped up, so contained_volume falls "
+      "as it loses oil; DIR/stepped.png plots the loss rate and the tow force against the speed. See "
+      "docs/critical-speed.md.");
 }
 
 int run_sweep_subcommands(int threads) {
