@@ -62,7 +62,12 @@ std::string csv_header(const Case& c, bool flume) {
   if (c.current.enabled) h += ",current_target,current_speed,current_accel,oil_removed";
   // the loss across the boom's trailing plane (flume/oil_loss.hpp): rates over failure.window, the
   // cumulative net volume, and the verdict as it stands by the case's rule (1: failed)
-  if (flume) h += ",oil_loss_rate,oil_loss_rate_under,oil_loss_rate_over,oil_lost_volume,failed";
+  if (flume) {
+    h += ",oil_loss_rate,oil_loss_rate_under,oil_loss_rate_over,oil_lost_volume";
+    // the volume lost by each mode since the boom met the oil (docs/model.md §4.8)
+    for (int k = 0; k < kFailureModes; ++k) h += fmt::format(",oil_lost_{}", failure_mode_name(static_cast<FailureMode>(k)));
+    h += ",failed";
+  }
   // the slick's measures (flume/oil_fields.hpp), the row's last kSlickColumns fields
   if (flume) h += ",slick_head_thickness,slick_head_x,slick_length,slick_face_thickness,oil_below_tip,slick_head_resolved";
   return h;
@@ -122,8 +127,12 @@ std::string csv_row(const Simulation& sim, const OilTracker& oil, Vec2 mean_forc
                        fmtnum(sim.oil_removed_volume()));
   if (oil.active()) {
     const PlaneFlux r = oil.loss().rate();
-    row += fmt::format(",{},{},{},{},{}", fmtnum(r.net()), fmtnum(r.under), fmtnum(r.over), fmtnum(oil.loss().lost()),
-                       oil.failed() ? 1 : 0);
+    row += fmt::format(",{},{},{},{}", fmtnum(r.net()), fmtnum(r.under), fmtnum(r.over), fmtnum(oil.loss().lost()));
+    for (double v : oil.loss_mode_volume()) {
+      row += ',';
+      row += fmtnum(v);
+    }
+    row += oil.failed() ? ",1" : ",0";
   }
   if (oil.active()) {
     const SlickMeasures m = slick_measures(sim);

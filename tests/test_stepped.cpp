@@ -110,6 +110,32 @@ TEST(Stepped, ReadsTheTimeSeriesColumnsByName) {
   EXPECT_THROW(read_step_rows(head + "\n0,0,x,0,0,0,0,0\n", "word.csv"), IoError);
 }
 
+// The modes of a step are those of the volume lost by mode over its reduced part: here, of the
+// 0.010 m^2 the second step lost over [15, 20] s, 0.007 by drainage and 0.003 by entrainment
+// (each at least 10%); the 0.0005 by splash-over in the first step's [5, 10] s is not its.
+TEST(Stepped, ModesAreThoseOfTheLossInTheReducedPart) {
+  std::vector<StepRow> r;
+  auto row = [&](double t, double u, double lost, std::vector<double> by) {
+    StepRow x;
+    x.t = t, x.target = u, x.lost = lost, x.lost_by_mode = std::move(by);
+    r.push_back(x);
+  };
+  // FailureMode's order: entrainment, drainage, critical accumulation, splash-over, planing
+  row(0, 0.3, 0.0, {0, 0, 0, 0, 0});
+  row(5, 0.3, 0.0, {0, 0, 0, 0, 0});
+  row(10, 0.3, 0.0005, {0, 0, 0, 0.0005, 0});
+  row(15, 0.35, 0.0005, {0, 0, 0, 0.0005, 0});
+  row(20, 0.35, 0.0105, {0.003, 0.007, 0, 0.0005, 0});
+  const auto s = reduce_steps(r, {0.3, 0.35}, 10.0, 0.5);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].modes, std::vector<std::string>{"splash_over"});
+  EXPECT_EQ(s[1].modes, (std::vector<std::string>{"drainage", "entrainment"}));
+  EXPECT_NEAR(s[1].loss_rate, 0.01 / 5.0, 1e-12);
+  // without the columns, no modes
+  for (auto& x : r) x.lost_by_mode.clear();
+  EXPECT_TRUE(reduce_steps(r, {0.3, 0.35}, 10.0, 0.5)[1].modes.empty());
+}
+
 TEST(Stepped, ChartIsAPng) {
   const std::string p = (std::filesystem::temp_directory_path() / "boomsph-test-stepped.png").string();
   std::filesystem::remove(p);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "flume/oil.hpp"
 #include "io/files.hpp"
 #include "post/cairo_canvas.hpp"
 
@@ -70,6 +71,17 @@ std::vector<StepRow> read_step_rows(const std::string& csv_text, const std::stri
   };
   const std::size_t ct = col("t"), cu = col("current_target"), cf = col("boom_fx_mean"), cl = col(kLossVolumeColumn),
                     ch = col("slick_head_thickness"), cs = col("slick_face_thickness"), cc = col("oil_contained");
+  // the volume by mode, where the series has it
+  std::vector<std::size_t> cm;
+  for (int k = 0; k < kFailureModes; ++k) {
+    const std::string name = std::string("oil_lost_") + failure_mode_name(static_cast<FailureMode>(k));
+    const auto it = std::find(head.begin(), head.end(), name);
+    if (it == head.end()) {
+      cm.clear();
+      break;
+    }
+    cm.push_back(static_cast<std::size_t>(it - head.begin()));
+  }
   std::vector<StepRow> rows;
   long n = 1;
   while (std::getline(in, line)) {
@@ -88,6 +100,7 @@ std::vector<StepRow> read_step_rows(const std::string& csv_text, const std::stri
     StepRow r;
     r.t = num(ct), r.target = num(cu), r.force = num(cf), r.lost = num(cl), r.head = num(ch), r.face = num(cs);
     r.contained = num(cc);
+    for (std::size_t k : cm) r.lost_by_mode.push_back(num(k));
     rows.push_back(r);
   }
   return rows;
@@ -123,6 +136,19 @@ std::vector<StepResult> reduce_steps(const std::vector<StepRow>& rows, const std
     const double dt = w.back()->t - w.front()->t;
     s.loss_rate = dt > 0 ? (w.back()->lost - w.front()->lost) / dt : kNaN;
     s.contained_volume = at.back()->contained;
+    const std::vector<double>& m0 = w.front()->lost_by_mode;
+    const std::vector<double>& m1 = w.back()->lost_by_mode;
+    if (m0.size() == static_cast<std::size_t>(kFailureModes) && m1.size() == m0.size()) {
+      std::vector<double> d(m0.size());
+      double total = 0;
+      for (std::size_t k = 0; k < d.size(); ++k) total += d[k] = std::max(0.0, m1[k] - m0[k]);
+      std::vector<int> idx(d.size());
+      for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = static_cast<int>(k);
+      std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return d[static_cast<std::size_t>(a)] > d[static_cast<std::size_t>(b)]; });
+      for (int k : idx)
+        if (total > 0 && d[static_cast<std::size_t>(k)] >= 0.1 * total)
+          s.modes.emplace_back(failure_mode_name(static_cast<FailureMode>(k)));
+    }
     out.push_back(std::move(s));
   }
   return out;

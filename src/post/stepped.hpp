@@ -12,7 +12,7 @@ namespace boomsph {
 
 /// The cumulative column of timeseries.csv (m^2 per metre) whose rise over a hold, divided by its
 /// duration, is the step's net loss rate.
-inline constexpr const char* kLossVolumeColumn = "oil_escaped";
+inline constexpr const char* kLossVolumeColumn = "oil_lost_volume";
 
 /// The default hold of each step (s, --hold): long enough for the headwave to become steady
 /// after a step: on cases/current/light.toml at dx = 0.094 the headwave (slick_head_thickness,
@@ -34,6 +34,8 @@ struct StepRow {
   double head = std::numeric_limits<double>::quiet_NaN();  // slick_head_thickness (m)
   double face = std::numeric_limits<double>::quiet_NaN();  // slick_face_thickness (m)
   double contained = 0;  // oil_contained (m^2 per metre)
+  /// oil_lost_<mode>: the volume lost by each mode so far (FailureMode's order), when the series has them
+  std::vector<double> lost_by_mode;
 };
 
 /// The rows of a run's timeseries.csv (its text). Throws IoError naming `what` (the file) and the
@@ -51,7 +53,9 @@ struct StepResult {
   double head_thickness = std::numeric_limits<double>::quiet_NaN();  // m: mean (finite rows)
   double face_thickness = std::numeric_limits<double>::quiet_NaN();  // m: mean (finite rows)
   double contained_volume = std::numeric_limits<double>::quiet_NaN();  // m^2 per metre at the step's last row
-  std::vector<std::string> modes;  // the failure modes seen in the step (none in timeseries.csv today)
+  /// The modes of the step's loss: those holding at least 10% of the volume lost by mode over the
+  /// part reduced over (oil_lost_<mode>), largest first; none without loss.
+  std::vector<std::string> modes;
 };
 
 /// The steps of a staircase from the run's rows: each speed in `speeds` (ascending) is the rows
