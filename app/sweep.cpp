@@ -409,6 +409,11 @@ int cmd_critical_ramp(const CriticalOpts& o, int threads_opt) {
   j["converged"] = converged;
   j["critical_value"] = converged ? json(crit) : json(nullptr);
   j["failure_time"] = converged ? json(number("failure_time")) : json(nullptr);
+  // the speeds at first and gross loss (the loss-rate rule's, whatever the case's rule)
+  j["failure_rule"] = r.verdict.rule;
+  const double fl = number("first_loss_speed"), gl = number("gross_loss_speed");
+  j["first_loss_speed"] = std::isfinite(fl) ? json(fl - fixed) : json(nullptr);
+  j["gross_loss_speed"] = std::isfinite(gl) ? json(gl - fixed) : json(nullptr);
   j["speed_rise_start"] = summary.contains("speed_rise_start") ? summary["speed_rise_start"] : json(nullptr);
   j["speed_at_end"] = std::isfinite(at_end) ? json(at_end - fixed) : json(nullptr);
   const double fr = densimetric_froude(base, crit + fixed);
@@ -747,6 +752,16 @@ int cmd_critical(const CriticalOpts& o, int threads_opt) {
   j["converged"] = converged;
   const double crit = 0.5 * (lo + hi);
   j["critical_value"] = converged ? json(crit) : json(nullptr);
+  j["failure_rule"] = base.failure.rule == FailureDef::Rule::LossRate ? "loss_rate" : "escaped_fraction";
+  // by the loss-rate rule the critical value is the first-loss speed; the lowest value run at
+  // which gross loss came is a bound on the gross-loss speed (a bisection of it is a second search)
+  j["first_loss_speed"] = converged && base.failure.rule == FailureDef::Rule::LossRate ? json(crit) : json(nullptr);
+  {
+    double g = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& [text, run] : done)
+      if (std::isfinite(run.second.verdict.gross_loss_time) && (!std::isfinite(g) || run.first < g)) g = run.first;
+    j["gross_loss_speed_at_most"] = std::isfinite(g) ? json(g) : json(nullptr);
+  }
   if (done.count(sweep_value_text(lo)) && done.count(sweep_value_text(hi)))
     j["bracket"] = json::array({critical_run_json(done.at(sweep_value_text(lo)).second, lo),
                                 critical_run_json(done.at(sweep_value_text(hi)).second, hi)});
