@@ -152,6 +152,13 @@ public:
   }
   /// A scalar position (m).
   double coord(const std::string& key, double def) { return in_range(key, def, -kMaxCoord, kMaxCoord); }
+  /// The required key `phase`: the index of a phase of c's [[phases]] (those read so far).
+  int phase(const Case& c) {
+    const std::string ph = str_req("phase");
+    const int k = c.phase_index(ph);
+    if (k < 0) fail("phase", fmt::format("phase '{}' is not defined in [[phases]]", ph));
+    return k;
+  }
   Polygon points(const std::string& key, std::size_t min_points) {
     const toml::node* n = node(key);
     Polygon out;
@@ -286,9 +293,7 @@ FluidRegion read_region(Section& s, const Case& c, bool need_phase) {
   FluidRegion r;
   r.where = s.where();
   if (need_phase || s.has("phase")) {
-    const std::string ph = s.str_req("phase");
-    r.phase = c.phase_index(ph);
-    if (r.phase < 0) s.fail("phase", fmt::format("phase '{}' is not defined in [[phases]]", ph));
+    r.phase = s.phase(c);
   }
   const bool box = s.has("min") || s.has("max");
   const bool poly = s.has("polygon");
@@ -630,9 +635,7 @@ void read_inlet(Section& top, Case& c) {
     require_flume(s, c, "[inlet]");
     InletDef& in = c.inlet;
     in.enabled = true;
-    const std::string ph = s.str_req("phase");
-    in.phase = c.phase_index(ph);
-    if (in.phase < 0) s.fail("phase", fmt::format("phase '{}' is not defined in [[phases]]", ph));
+    in.phase = s.phase(c);
     in.x_center = s.coord("x", 8.0);
     in.width = s.positive("width", 1.0);
     in.speed = s.positive("speed", 0.2);
@@ -852,9 +855,7 @@ GaugeDef read_gauge(Section& s, const Case& c) {
     g.x = s.coord("x", 0.0);
   } else if (type == "front") {
     g.type = GaugeDef::Type::Front;
-    const std::string ph = s.str_req("phase");
-    g.phase = c.phase_index(ph);
-    if (g.phase < 0) s.fail("phase", fmt::format("phase '{}' is not defined in [[phases]]", ph));
+    g.phase = s.phase(c);
   } else {
     s.fail("type", fmt::format("unknown gauge type '{}' (pressure, elevation, front)", type));
   }
