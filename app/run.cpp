@@ -174,6 +174,16 @@ void add_slick_means(json& j, const std::vector<std::string>& rows, double t_now
   j["slick_head_resolved"] = n[0] > 0 ? json(sum[0] / n[0] >= support) : json(nullptr);
 }
 
+/// The oil a current flume's sink took out that had not crossed the boom's trailing plane (m² per
+/// metre): what it removed beyond the net volume that crossed, less half a particle's volume for
+/// the oil between the plane and the sink; 0 when there is none or no sink. Oil comes round to the
+/// sink that way when the slick spreads upstream to the periodic seam.
+double oil_removed_upstream(const Simulation& sim, const OilTracker& oil) {
+  if (!sim.sink() || !oil.active()) return 0.0;
+  const double extra = sim.oil_removed_volume() - std::max(0.0, oil.loss().lost());
+  return extra > 0.5 * sim.config().dx * sim.config().dx ? extra : 0.0;
+}
+
 /// The run's verdict as it stands; a run that has not finished has none.
 Verdict run_verdict(const Simulation& sim, const OilTracker& oil, const std::string& status) {
   Verdict v = oil.verdict(sim);
@@ -297,6 +307,7 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
       j["speed_rise_start"] = k->speed_rise_start() >= 0 ? json(k->speed_rise_start()) : json(nullptr);
     j["oil_removed"] = sim.oil_removed_volume();
     j["oil_removed_particles"] = sim.sink() ? sim.sink()->count() : 0L;
+    j["oil_removed_upstream"] = oil_removed_upstream(sim, oil);
   }
   return j;
 }
@@ -377,6 +388,14 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
   const double last_out = st.output_index > 0 ? static_cast<double>(st.output_index - 1) * c.output_interval : -1.0;
   if (st.csv_rows.empty() || sim.time() > last_out + eps) do_output();
   if (tty) fmt::print("\n");
+  if (const double up = oil_removed_upstream(sim, oil); up > 0)
+    fmt::print(stderr,
+               "boomsph: warning: the oil sink took out {:.3g} m² per metre that had not crossed the boom's trailing "
+               "plane: the slick spread upstream to the current flume's periodic seam and came round to the sink. "
+               "oil_escaped and oil_contained count it as escaped; oil_lost_volume and the loss rates do not. "
+               "Lengthen the flume upstream of the slick (flume.length, moving the boom and the slick) or start with "
+               "a shorter slick\n",
+               up);
   if (oil.boom_lost())
     fmt::print(stderr,
                "boomsph: the boom sank to the flume bottom at t = {:.4g} s (under water since t = {:.4g} s): failure "
