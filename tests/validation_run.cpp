@@ -267,7 +267,8 @@ TEST(Run, PaperCommandWritesItsTables) {
   const std::string md = slurp(d + "/paper.md");
   // the paper's outcome, ours (a 0.2 s run: the boom has not met the oil) and no failure time
   const auto cells = tu::md_cells(tu::md_row_with(md, "fig5-u03"));
-  ASSERT_EQ(cells.size(), 9u) << md;
+  ASSERT_EQ(cells.size(), 10u) << md;
+  EXPECT_EQ(cells[9], "loss_rate");  // the rule the verdict is by: the default
   EXPECT_EQ(cells[0], "5 left");
   EXPECT_EQ(cells[2], "contained");
   const auto v = boomsph::read_run_verdict(d + "/fig5-u03");

@@ -176,7 +176,8 @@ TEST(Sweep, PaperTableSaysAStoppedRunDidNotFinish) {
   EXPECT_NE(slurp(d + "/fig6-plus30/summary.json").find("\"interrupted\""), std::string::npos);
   const std::string md = slurp(d + "/paper.md");
   const auto cells = tu::md_cells(tu::md_row_with(md, "fig6-plus30"));
-  ASSERT_EQ(cells.size(), 9u) << md;
+  ASSERT_EQ(cells.size(), 10u) << md;
+  EXPECT_EQ(cells[9], "loss_rate");  // the rule it would have been judged by (run.json)
   EXPECT_EQ(cells[2], "fails (planing)");
   EXPECT_EQ(cells[7], "n/a") << md;
   const auto pj = nlohmann::json::parse(slurp(d + "/paper.json"));
