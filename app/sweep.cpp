@@ -293,6 +293,15 @@ void case_keys(json& j, const Case& base) {
   j["rho_oil"] = oi >= 0 ? json(base.phases[static_cast<std::size_t>(oi)].rho0) : json(nullptr);
 }
 
+/// A one-run critical method under mpirun: rank 0 makes the run, and true on the other ranks,
+/// which leave (rank 0 says so).
+bool other_mpi_rank_leaves() {
+  if (!(launched_by_mpi() && env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1)) > 1)) return false;
+  if (env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", 0)) != 0) return true;
+  fmt::print("boomsph critical: under mpirun rank 0 makes the run; the other ranks leave\n");
+  return false;
+}
+
 /// `boomsph critical --method ramp`: one run whose speed rises at o.ramp once the boom has met the
 /// oil, from o.lo up to o.hi; the critical value is the speed at which it fails.
 int cmd_critical_ramp(const CriticalOpts& o, int threads_opt) {
@@ -327,10 +336,7 @@ int cmd_critical_ramp(const CriticalOpts& o, int threads_opt) {
     fmt::print(stderr, "boomsph: error: {}\n", e.what());
     return 2;
   }
-  if (launched_by_mpi() && env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1)) > 1) {
-    if (env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", 0)) != 0) return 0;
-    fmt::print("boomsph critical: under mpirun rank 0 makes the run; the other ranks leave\n");
-  }
+  if (other_mpi_rank_leaves()) return 0;
   const int threads = threads_opt > 0 ? threads_opt : threads_per_job(1);
   job.name = sweep_run_name({o.param + "_ramp"}, {fmt::format("{}_from_{}_to_{}", sweep_value_text(o.ramp),
                                                               sweep_value_text(o.lo), sweep_value_text(o.hi))});
@@ -491,10 +497,7 @@ int cmd_critical_stepped(const CriticalOpts& o, int threads_opt) {
     fmt::print(stderr, "boomsph: error: {}\n", e.what());
     return 2;
   }
-  if (launched_by_mpi() && env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1)) > 1) {
-    if (env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", 0)) != 0) return 0;
-    fmt::print("boomsph critical: under mpirun rank 0 makes the run; the other ranks leave\n");
-  }
+  if (other_mpi_rank_leaves()) return 0;
   const int threads = threads_opt > 0 ? threads_opt : threads_per_job(1);
   job.name = sweep_run_name({"current.speed_stepped"}, {fmt::format("{}_from_{}_to_{}_hold_{}", sweep_value_text(o.step),
                                                                      sweep_value_text(o.lo), sweep_value_text(o.hi),

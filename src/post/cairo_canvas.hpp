@@ -29,4 +29,37 @@ inline void text_at(cairo_t* cr, const std::string& s, double x, double y, doubl
   cairo_show_text(cr, s.c_str());
 }
 
+/// A picture's title across the top of a picture `width` pixels wide: its first line in bold,
+/// the rest (the settings) smaller, cut with an ellipsis to the picture's width.
+inline void draw_picture_title(cairo_t* cr, const std::string& title, int width) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+  cairo_set_font_size(cr, 15);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  {
+    const auto nl = title.find('\n');
+    text_at(cr, title.substr(0, nl), width / 2.0, 20);
+    if (nl != std::string::npos) {
+      std::string sub = title.substr(nl + 1);
+      cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+      cairo_set_font_size(cr, 11);
+      auto extent = [&](const std::string& t) {
+        cairo_text_extents_t e;
+        cairo_text_extents(cr, t.c_str(), &e);
+        return e.x_advance;
+      };
+      bool cut = false;
+      while (sub.size() > 4 && extent(sub + "…") > width - 20) {
+        sub.pop_back();
+        cut = true;
+      }
+      if (cut) {
+        while (!sub.empty() && (static_cast<unsigned char>(sub.back()) & 0xC0) == 0x80) sub.pop_back();  // whole characters
+        if (!sub.empty() && static_cast<unsigned char>(sub.back()) >= 0xC0) sub.pop_back();
+        sub += "…";
+      }
+      text_at(cr, sub, width / 2.0, 40);
+    }
+  }
+}
+
 }  // namespace boomsph

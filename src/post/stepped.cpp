@@ -169,18 +169,7 @@ void write_stepped_png(const std::vector<StepResult>& steps, double first_loss_r
   if (!canvas.ok()) throw IoError(fmt::format("{}: cannot create a {}x{} picture", path, W, H));
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-  cairo_set_font_size(cr, 15);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  {
-    const auto nl = title.find('\n');
-    text_at(cr, title.substr(0, nl), W / 2.0, 20);
-    if (nl != std::string::npos) {
-      cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-      cairo_set_font_size(cr, 11);
-      text_at(cr, title.substr(nl + 1), W / 2.0, 40);
-    }
-  }
+  draw_picture_title(cr, title, W);
   // the speed axis, shared by both panels
   double u0 = 0, u1 = 1;
   if (!steps.empty()) {

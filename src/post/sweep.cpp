@@ -318,35 +318,7 @@ void write_envelope_png(const std::vector<VaryKey>& keys, const std::vector<RunO
     throw IoError(fmt::format("{}: cannot create a {}x{} picture", path, W, H));
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-  cairo_set_font_size(cr, 15);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  {
-    // the title's first line in bold, the rest (settings) smaller, cut to the picture's width
-    const auto nl = title.find('\n');
-    text_at(cr, title.substr(0, nl), W / 2.0, 20);
-    if (nl != std::string::npos) {
-      std::string sub = title.substr(nl + 1);
-      cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-      cairo_set_font_size(cr, 11);
-      auto width = [&](const std::string& t) {
-        cairo_text_extents_t e;
-        cairo_text_extents(cr, t.c_str(), &e);
-        return e.x_advance;
-      };
-      bool cut = false;
-      while (sub.size() > 4 && width(sub + "…") > W - 20) {
-        sub.pop_back();
-        cut = true;
-      }
-      if (cut) {
-        while (!sub.empty() && (static_cast<unsigned char>(sub.back()) & 0xC0) == 0x80) sub.pop_back();  // whole characters
-        if (!sub.empty() && static_cast<unsigned char>(sub.back()) >= 0xC0) sub.pop_back();
-        sub += "…";
-      }
-      text_at(cr, sub, W / 2.0, 40);
-    }
-  }
+  draw_picture_title(cr, title, W);
   std::map<std::pair<std::string, std::string>, const RunOutcome*> at;
   for (const auto& r : runs)
     if (!r.values.empty()) at[{r.values[0], r.values.size() > 1 ? r.values[1] : std::string()}] = &r;
