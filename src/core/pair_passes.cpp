@@ -3,6 +3,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
+#include <vector>
 
 #include "core/grid.hpp"
 #include "core/kernel.hpp"
@@ -24,7 +26,17 @@ struct Frame {
   double h, alpha, support2, eta;  // eta = 0.01 h^2
   bool periodic;
   double period;
+  // the neighbours' records (8 doubles a particle, 64-byte aligned; the layouts Rec0 and Rec1
+  // below), read with one vector load a neighbour and a transpose instead of a gather a field
+  // (has_records). rec1 only in the force pass.
+  const double* rec0 = nullptr;
+  const double* rec1 = nullptr;
 };
+
+// record 0: what every pass reads of a neighbour; record 1: the force pass's fluid neighbours
+enum Rec0 : int { kRX, kRY, kRVx, kRVy, kRM, kRVol, kRRho, kRPh };
+enum Rec1 : int { kRQxx, kRQxy, kRQyy, kRTr, kRMu, kRRxx, kRRxy, kRRyy };
+constexpr std::size_t kRecLen = 8;
 
 // Inputs in T (double, or float for numerics.precision = "mixed"); the sums are double.
 template <class T>
@@ -108,7 +120,149 @@ struct Geo {
   hn::Vec<hn::RebindToSigned<D>> vi;  // the neighbours' indices
   V rx, ry, r2, w, f, gx, gy, rg, r2eta;
   hn::Mask<D> in;  // within the support
+  std::size_t m;   // the neighbours in this vector
+  V b[kRecLen];    // double precision: the neighbours' record 0 (Rec0), a field a vector
 };
+
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+// The transpose of an 8 x 8 block of doubles in 8 vectors of 8 lanes, in place: lane l of t[k]
+// becomes lane k of t[l]. Per 128-bit block, pairs of rows; then blocks across rows (vshuff64x2),
+// twice.
+template <class V>
+HWY_INLINE void transpose8(V (&t)[8]) {
+  __m512d a[8], u[8];
+  for (int k = 0; k < 4; ++k) {
+    a[2 * k] = _mm512_unpacklo_pd(t[2 * k].raw, t[2 * k + 1].raw);      // columns 0 2 4 6 of rows 2k, 2k+1
+    a[2 * k + 1] = _mm512_unpackhi_pd(t[2 * k].raw, t[2 * k + 1].raw);  // columns 1 3 5 7
+  }
+  // u[0]: columns 0, 4 of rows 0-3; u[1]: 2, 6; u[2]: 1, 5; u[3]: 3, 7; u[4..8): rows 4-7
+  for (int k = 0; k < 2; ++k) {
+    u[4 * k + 0] = _mm512_shuffle_f64x2(a[4 * k], a[4 * k + 2], 0x88);
+    u[4 * k + 1] = _mm512_shuffle_f64x2(a[4 * k], a[4 * k + 2], 0xDD);
+    u[4 * k + 2] = _mm512_shuffle_f64x2(a[4 * k + 1], a[4 * k + 3], 0x88);
+    u[4 * k + 3] = _mm512_shuffle_f64x2(a[4 * k + 1], a[4 * k + 3], 0xDD);
+  }
+  t[0] = V{_mm512_shuffle_f64x2(u[0], u[4], 0x88)};
+  t[4] = V{_mm512_shuffle_f64x2(u[0], u[4], 0xDD)};
+  t[2] = V{_mm512_shuffle_f64x2(u[1], u[5], 0x88)};
+  t[6] = V{_mm512_shuffle_f64x2(u[1], u[5], 0xDD)};
+  t[1] = V{_mm512_shuffle_f64x2(u[2], u[6], 0x88)};
+  t[5] = V{_mm512_shuffle_f64x2(u[2], u[6], 0xDD)};
+  t[3] = V{_mm512_shuffle_f64x2(u[3], u[7], 0x88)};
+  t[7] = V{_mm512_shuffle_f64x2(u[3], u[7], 0xDD)};
+}
+#endif
+
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+// r[k] += the sum of the lanes of v[k], k < 8, for 8 double or 16 float lanes: the float halves
+// added in double, then a transpose and the tree of adds that sum<D> takes a vector through.
+template <class D>
+HWY_INLINE void add_lane_sums8(double* r, const VecT<D> (&v)[8]) {
+  const hn::Half<D> dh;
+  using DD8 = std::conditional_t<sizeof(hn::TFromD<D>) == 8, D, hn::Rebind<double, decltype(dh)>>;
+  const DD8 dd;
+  VecT<DD8> t[8];
+  for (std::size_t k = 0; k < 8; ++k) {
+    if constexpr (sizeof(hn::TFromD<D>) == 8) {
+      t[k] = v[k];
+    } else {
+      t[k] = hn::Add(hn::PromoteTo(dd, hn::LowerHalf(dh, v[k])), hn::PromoteTo(dd, hn::UpperHalf(dh, v[k])));
+    }
+  }
+  transpose8(t);
+  // the tree of _mm512_reduce_add_pd (SumOfLanes): the same bits as sum<D> below
+  const VecT<DD8> s = hn::Add(hn::Add(hn::Add(t[0], t[4]), hn::Add(t[2], t[6])), hn::Add(hn::Add(t[1], t[5]), hn::Add(t[3], t[7])));
+  hn::StoreU(hn::Add(hn::LoadU(dd, r), s), dd, r);
+}
+#endif
+
+// The 8 fields of the records rec + 8 idx[l], l < m (lanes from m on repeat idx[0]), as 8 vectors
+// of double, field k in f[k]: one aligned load a neighbour and an in-register transpose (AVX-512,
+// AVX2), or a copy through memory on the other targets.
+// With `first`, the lanes are those of idx[first ..].
+template <class D>
+HWY_INLINE void load_records(D d, const double* rec, const std::uint32_t* idx, std::size_t m, VecT<D> (&f)[kRecLen],
+                             std::size_t first = 0) {
+  constexpr std::size_t N = hn::MaxLanes(D());
+  const double* r[N];
+  for (std::size_t l = 0; l < N; ++l)
+    r[l] = rec + kRecLen * static_cast<std::size_t>(first + l < m ? idx[first + l] : idx[0]);
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  if constexpr (N == 8) {
+    for (std::size_t l = 0; l < N; ++l) f[l] = hn::Load(d, r[l]);
+    transpose8(f);
+    return;
+  }
+#endif
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
+  if constexpr (N == 4) {
+    // a 4 x 4 transpose for each half record
+    for (std::size_t h = 0; h < kRecLen; h += 4) {
+      const VecT<D> r0 = hn::Load(d, r[0] + h), r1 = hn::Load(d, r[1] + h), r2 = hn::Load(d, r[2] + h), r3 = hn::Load(d, r[3] + h);
+      const VecT<D> t0 = hn::InterleaveLower(d, r0, r1), t1 = hn::InterleaveUpper(d, r0, r1);
+      const VecT<D> t2 = hn::InterleaveLower(d, r2, r3), t3 = hn::InterleaveUpper(d, r2, r3);
+      f[h + 0] = hn::ConcatLowerLower(d, t2, t0);
+      f[h + 1] = hn::ConcatLowerLower(d, t3, t1);
+      f[h + 2] = hn::ConcatUpperUpper(d, t2, t0);
+      f[h + 3] = hn::ConcatUpperUpper(d, t3, t1);
+    }
+    return;
+  }
+#endif
+  alignas(64) double tmp[kRecLen][N];
+  for (std::size_t l = 0; l < N; ++l)
+    for (std::size_t k = 0; k < kRecLen; ++k) tmp[k][l] = r[l][k];
+  for (std::size_t k = 0; k < kRecLen; ++k) f[k] = hn::Load(d, tmp[k]);
+}
+
+// Whether the pass reads the neighbours' records for lanes of D: in double, and in float with 16
+// lanes (AVX-512: two records' transposes a vector, rounded to float); else it gathers.
+template <class D>
+constexpr bool has_records() {
+  if constexpr (sizeof(hn::TFromD<D>) == 8) {
+    return true;
+  } else {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+    return hn::MaxLanes(D()) == 16;
+#else
+    return false;
+#endif
+  }
+}
+
+// The 8 fields of the records of idx[0 .. m) as vectors of D (has_records<D>()), rounded to
+// float for float lanes. With `xy`, fields 0 and 1 are the positions: they become the separation
+// from (xa, ya) (minimum image), taken in double before the rounding.
+template <class D>
+HWY_INLINE void load_fields(D d, const double* rec, const std::uint32_t* idx, std::size_t m, VecT<D> (&f)[kRecLen],
+                            const Frame* xy = nullptr, double xa = 0, double ya = 0) {
+  auto separate = [&](auto dd, auto (&g)[kRecLen]) {
+    if (!xy) return;
+    auto rx = hn::Sub(hn::Set(dd, xa), g[kRX]);
+    if (xy->periodic) {
+      const auto period = hn::Set(dd, xy->period), half = hn::Set(dd, 0.5 * xy->period);
+      rx = hn::IfThenElse(hn::Gt(rx, half), hn::Sub(rx, period), rx);
+      rx = hn::IfThenElse(hn::Lt(rx, hn::Neg(half)), hn::Add(rx, period), rx);
+    }
+    g[kRX] = rx;
+    g[kRY] = hn::Sub(hn::Set(dd, ya), g[kRY]);
+  };
+  if constexpr (sizeof(hn::TFromD<D>) == 8) {
+    load_records(d, rec, idx, m, f);
+    separate(d, f);
+  } else if constexpr (has_records<D>()) {
+    const hn::Half<D> dh;
+    const hn::Rebind<double, decltype(dh)> dd;
+    VecT<decltype(dd)> lo[kRecLen], hi[kRecLen];
+    load_records(dd, rec, idx, m, lo);
+    load_records(dd, rec, idx, m, hi, hn::MaxLanes(dd));
+    separate(dd, lo);
+    separate(dd, hi);
+    for (std::size_t k = 0; k < kRecLen; ++k) f[k] = hn::Combine(d, hn::DemoteTo(dh, hi[k]), hn::DemoteTo(dh, lo[k]));
+  } else {
+    (void)d, (void)rec, (void)idx, (void)m, (void)f, (void)separate;
+  }
+}
 
 template <KernelType KT, class D, class V>
 HWY_INLINE void kernel_wf(D d, V r, V s, double alpha, double inv_h, V& w, V& f) {
@@ -171,7 +325,15 @@ HWY_INLINE bool geometry(const Frame& fr, double xa, double ya, const std::uint3
     const hn::Rebind<int32_t, D> di32;
     const auto vi32 = m < N ? hn::MaskedLoad(hn::FirstN(di32, m), di32, src) : hn::LoadU(di32, src);
     g.vi = hn::PromoteTo(hn::RebindToSigned<D>(), vi32);
-    separation<D>(fr, hn::Set(d, xa), hn::Set(d, ya), g.vi, rx, ry);
+    // the neighbours' record 0, and from it the separation (minimum image)
+    load_fields(d, fr.rec0, idx, m, g.b, &fr, xa, ya);
+    rx = g.b[kRX], ry = g.b[kRY];
+  } else if constexpr (has_records<D>()) {
+    // float lanes from the records: the separations in double, then rounded to float
+    const hn::RebindToSigned<D> di32;
+    g.vi = m < N ? hn::MaskedLoad(hn::FirstN(di32, m), di32, src) : hn::LoadU(di32, src);
+    load_fields(d, fr.rec0, idx, m, g.b, &fr, xa, ya);
+    rx = g.b[kRX], ry = g.b[kRY];
   } else {
     // float lanes: the separations in double, half a vector at a time, then rounded to float
     const hn::RebindToSigned<D> di32;
@@ -204,6 +366,7 @@ HWY_INLINE bool geometry(const Frame& fr, double xa, double ya, const std::uint3
   V w, f;
   kernel_wf<KT>(d, r, hn::Mul(r, C(d, 1.0 / fr.h)), fr.alpha, 1.0 / fr.h, w, f);
   g.in = in;
+  g.m = m;
   g.rx = rx, g.ry = ry, g.r2 = r2;
   g.w = hn::IfThenElseZero(in, w);
   g.f = hn::IfThenElseZero(in, f);
@@ -219,38 +382,106 @@ HWY_INLINE VecT<D> gather(const T* p, const Geo<D>& g) {
   return hn::GatherIndex(D(), p, g.vi);
 }
 
-// Call f(lane, tmp) for each lane within the support, in lane order, with the K values stored
-// as tmp[j][lane]: the lane walk of the two scatters below.
+// A field of the neighbours that record 0 holds (Rec0 field K): from the records where the pass
+// reads them (has_records), else gathered from the array p.
+template <int K, class D, class T>
+HWY_INLINE VecT<D> field(const T* p, const Geo<D>& g) {
+  if constexpr (has_records<D>()) {
+    (void)p;
+    return g.b[K];
+  } else {
+    return gather(p, g);
+  }
+}
+// A field of the force pass's record 1 (Rec1 field K): from c where the pass reads records, else gathered.
+template <int K, class D, class T>
+HWY_INLINE VecT<D> field1(const T* p, const Geo<D>& g, const VecT<D> (&c)[kRecLen]) {
+  if constexpr (has_records<D>()) {
+    (void)p;
+    return c[K];
+  } else {
+    (void)c;
+    return gather(p, g);
+  }
+}
+
+// Call f(lane, tmp) for each listed lane (lane < m), in lane order, with the K values stored as
+// tmp[j][lane] and zero outside the support: the lane walk of the scatters below. A sum gets +0
+// from a lane outside the support, which leaves it as it is (a sum that starts at +0 is never -0),
+// and the walk has no branch on the support.
 template <class D, std::size_t K, class F>
-HWY_INLINE void for_each_lane_in_support(const Geo<D>& g, const VecT<D> (&vals)[K], F&& f) {
+HWY_INLINE void for_each_listed_lane(const Geo<D>& g, const VecT<D> (&vals)[K], F&& f) {
   using T = hn::TFromD<D>;
   const D d;
   alignas(64) T tmp[K][kMaxLanes];
-  for (std::size_t j = 0; j < K; ++j) hn::Store(vals[j], d, tmp[j]);
-  alignas(8) uint8_t bytes[8] = {};
-  hn::StoreMaskBits(d, g.in, bytes);
-  std::uint64_t bits = 0;
-  for (std::size_t i = 0; i < (hn::Lanes(d) + 7) / 8; ++i) bits |= static_cast<std::uint64_t>(bytes[i]) << (8 * i);
-  while (bits) {
-    const unsigned lane = static_cast<unsigned>(__builtin_ctzll(bits));
-    bits &= bits - 1;
-    f(lane, tmp);
-  }
+  for (std::size_t j = 0; j < K; ++j) hn::Store(hn::IfThenElseZero(g.in, vals[j]), d, tmp[j]);
+  const std::size_t m = HWY_MIN(g.m, hn::Lanes(d));  // g.m, as the compiler cannot know
+  for (unsigned lane = 0; lane < m; ++lane) f(lane, tmp);
 }
 
 // Add the lanes within the support of vals[j] to arr[j][idx[lane]], lane by lane, in lane order.
 template <class D, std::size_t K>
 HWY_INLINE void scatter_add(const Geo<D>& g, const std::uint32_t* idx, double* const (&arr)[K], const VecT<D> (&vals)[K]) {
-  for_each_lane_in_support(g, vals, [&](unsigned lane, const auto& tmp) {
+  for_each_listed_lane(g, vals, [&](unsigned lane, const auto& tmp) {
     const std::uint32_t b = idx[lane];
     for (std::size_t j = 0; j < K; ++j) arr[j][b] += static_cast<double>(tmp[j][lane]);
   });
 }
 
-// The same into records of K sums a particle: rec[idx[lane] K + j] += vals[j][lane].
+// The same into records of K sums a particle: rec[idx[lane] K + j] += vals[j][lane]. With 8
+// double lanes and K >= 8, the first 8 values of a lane are transposed into one vector and added
+// with one read-modify-write (each sum gets the same additions in the same order).
 template <class D, std::size_t K>
 HWY_INLINE void scatter_add_records(const Geo<D>& g, const std::uint32_t* idx, double* rec, const VecT<D> (&vals)[K]) {
-  for_each_lane_in_support(g, vals, [&](unsigned lane, const auto& tmp) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  if constexpr (sizeof(hn::TFromD<D>) == 8 && hn::MaxLanes(D()) == 8 && K >= 8) {
+    const D d;
+    VecT<D> t[8];
+    for (std::size_t j = 0; j < 8; ++j) t[j] = hn::IfThenElseZero(g.in, vals[j]);
+    transpose8(t);
+    for (unsigned lane = 0; lane < g.m; ++lane) {
+      double* r = rec + static_cast<std::size_t>(idx[lane]) * K;
+      hn::StoreU(hn::Add(hn::LoadU(d, r), t[lane]), d, r);
+    }
+    if constexpr (K > 8) {
+      VecT<D> rest[K - 8];
+      for (std::size_t j = 8; j < K; ++j) rest[j - 8] = vals[j];
+      for_each_listed_lane(g, rest, [&](unsigned lane, const auto& tmp) {
+        double* r = rec + static_cast<std::size_t>(idx[lane]) * K + 8;
+        for (std::size_t j = 0; j < K - 8; ++j) r[j] += tmp[j][lane];
+      });
+    }
+    return;
+  } else if constexpr (sizeof(hn::TFromD<D>) == 4 && hn::MaxLanes(D()) == 16 && K >= 8) {
+    // float lanes: each half promoted to double, then as above
+    const D d;
+    const hn::Half<D> dh;
+    const hn::Rebind<double, decltype(dh)> dd;
+    VecT<decltype(dd)> lo[8], hi[8];
+    for (std::size_t j = 0; j < 8; ++j) {
+      const VecT<D> z = hn::IfThenElseZero(g.in, vals[j]);
+      lo[j] = hn::PromoteTo(dd, hn::LowerHalf(dh, z));
+      hi[j] = hn::PromoteTo(dd, hn::UpperHalf(dh, z));
+    }
+    transpose8(lo);
+    transpose8(hi);
+    const std::size_t m = HWY_MIN(g.m, hn::Lanes(d));
+    for (unsigned lane = 0; lane < m; ++lane) {
+      double* r = rec + static_cast<std::size_t>(idx[lane]) * K;
+      hn::StoreU(hn::Add(hn::LoadU(dd, r), lane < 8 ? lo[lane] : hi[lane - 8]), dd, r);
+    }
+    if constexpr (K > 8) {
+      VecT<D> rest[K - 8];
+      for (std::size_t j = 8; j < K; ++j) rest[j - 8] = vals[j];
+      for_each_listed_lane(g, rest, [&](unsigned lane, const auto& tmp) {
+        double* r = rec + static_cast<std::size_t>(idx[lane]) * K + 8;
+        for (std::size_t j = 0; j < K - 8; ++j) r[j] += static_cast<double>(tmp[j][lane]);
+      });
+    }
+    return;
+  }
+#endif
+  for_each_listed_lane(g, vals, [&](unsigned lane, const auto& tmp) {
     double* r = rec + static_cast<std::size_t>(idx[lane]) * K;
     for (std::size_t j = 0; j < K; ++j) r[j] += static_cast<double>(tmp[j][lane]);
   });
@@ -367,8 +598,8 @@ struct DensityV {
   }
   void fluid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     const D d;
-    const V vxb = gather(q.vx, g), vyb = gather(q.vy, g), mb = gather(q.m, g), Vb = gather(q.V, g);
-    const V rhob = gather(q.rho, g), phb = gather(q.ph, g);
+    const V vxb = field<kRVx>(q.vx, g), vyb = field<kRVy>(q.vy, g), mb = field<kRM>(q.m, g), Vb = field<kRVol>(q.V, g);
+    const V rhob = field<kRRho>(q.rho, g), phb = field<kRPh>(q.ph, g);
     const V uabx = hn::Sub(A.vx, vxb), uaby = hn::Sub(A.vy, vyb);
     const V ug = hn::Add(hn::Mul(uabx, g.gx), hn::Mul(uaby, g.gy));
     const auto same = hn::Eq(A.ph, phb);
@@ -409,7 +640,7 @@ struct DensityV {
   // a wall or body neighbour counts as an other-phase neighbour carrying the wall's velocity
   void solid(Acc& A, const Geo<D>& g, const std::uint32_t*) const {
     const D d;
-    const V vxw = gather(q.vx, g), vyw = gather(q.vy, g), mw = gather(q.m, g), Vw = gather(q.V, g);
+    const V vxw = field<kRVx>(q.vx, g), vyw = field<kRVy>(q.vy, g), mw = field<kRM>(q.m, g), Vw = field<kRVol>(q.V, g);
     const V uabx = hn::Sub(A.vx, vxw), uaby = hn::Sub(A.vy, vyw);
     const V ug = hn::Add(hn::Mul(uabx, g.gx), hn::Mul(uaby, g.gy));
     A.drho = hn::Add(A.drho, terms::continuity(hn::FirstN(d, 0), mw, A.rho, Vw, ug));
@@ -419,6 +650,15 @@ struct DensityV {
   static constexpr std::size_t K = 2 + (KGC ? 3 : 0) + (SPS ? 4 : 0);
   void end(std::uint32_t a, const Acc& A) const {
     double* r = q.acc + static_cast<std::size_t>(a) * K;
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+    if constexpr (K == 9 && has_records<D>()) {
+      // the first 8 sums at once (AVX-512)
+      const V v[8] = {A.drho, A.ws, A.mxx, A.mxy, A.myy, A.gxx, A.gxy, A.gyx};
+      add_lane_sums8<D>(r, v);
+      r[8] += sum<D>(A.gyy);
+      return;
+    }
+#endif
     r[0] += sum<D>(A.drho);
     r[1] += sum<D>(A.ws);
     std::size_t j = 2;
@@ -472,17 +712,20 @@ struct ForceV {
   void fluid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     const D d;
     const V z = hn::Zero(d), one = C(d, 1.0);
-    const V vxb = gather(q.vx, g), vyb = gather(q.vy, g), mb = gather(q.m, g), rhob = gather(q.rho, g);
-    const V phb = gather(q.ph, g);
+    const V vxb = field<kRVx>(q.vx, g), vyb = field<kRVy>(q.vy, g), mb = field<kRM>(q.m, g), rhob = field<kRRho>(q.rho, g);
+    const V phb = field<kRPh>(q.ph, g);
+    // the force pass's record 1 of the neighbours (double precision)
+    V c[kRecLen];
+    if constexpr (has_records<D>()) load_fields(d, q.fr.rec1, idx, g.m, c);
     const V uabx = hn::Sub(A.vx, vxb), uaby = hn::Sub(A.vy, vyb);
     const auto same = hn::Eq(A.ph, phb);
     const V cab = terms::interface_coefficient(same, C(d, q.cp), z);
     // minus (13)/(16): a gets -(1 + C_ab) wb_b pscale_a (Q_a + Q_b) g, b the opposite with a's weights
-    const V qxxb = gather(q.qxx, g);
-    const terms::Sym2<V> Qb = KGC ? terms::Sym2<V>{qxxb, gather(q.qxy, g), gather(q.qyy, g)} : terms::Sym2<V>{qxxb, z, qxxb};
+    const V qxxb = field1<kRQxx>(q.qxx, g, c);
+    const terms::Sym2<V> Qb = KGC ? terms::Sym2<V>{qxxb, field1<kRQxy>(q.qxy, g, c), field1<kRQyy>(q.qyy, g, c)} : terms::Sym2<V>{qxxb, z, qxxb};
     const terms::V2<V> pg = terms::pressure(A.Q, Qb, g.gx, g.gy);
     const V c1 = q.difference ? one : hn::Add(one, cab);
-    const V wbb = q.colagrossi ? gather(q.V, g) : mb;
+    const V wbb = q.colagrossi ? field<kRVol>(q.V, g) : mb;
     const V fa = hn::Neg(hn::Mul(hn::Mul(c1, wbb), A.pscale));
     const V fb = hn::Mul(hn::Mul(c1, A.wb), q.colagrossi ? gather(q.inv_rho, g) : one);
     V ax = hn::Mul(fa, pg.x), ay = hn::Mul(fa, pg.y), bx = hn::Mul(fb, pg.x), by = hn::Mul(fb, pg.y);
@@ -493,14 +736,14 @@ struct ForceV {
     }
     if constexpr (LAM) {
       // (14), with the mean trace of the correction matrices
-      const V mu_ab = terms::pair_viscosity(q.harmonic, same, A.mu, gather(q.mu, g), C(d, 4.0), C(d, 1e-30));
+      const V mu_ab = terms::pair_viscosity(q.harmonic, same, A.mu, field1<kRMu>(q.mu, g, c), C(d, 4.0), C(d, 1e-30));
       V k = terms::laminar(mu_ab, A.rho, rhob, g.rg, g.r2eta);
-      if constexpr (KGC) k = hn::Mul(k, hn::Mul(C(d, 0.5), hn::Add(A.tr, gather(q.tr, g))));
+      if constexpr (KGC) k = hn::Mul(k, hn::Mul(C(d, 0.5), hn::Add(A.tr, field1<kRTr>(q.tr, g, c))));
       ax = hn::Add(ax, hn::Mul(hn::Mul(mb, k), uabx)), ay = hn::Add(ay, hn::Mul(hn::Mul(mb, k), uaby));
       bx = hn::Sub(bx, hn::Mul(hn::Mul(A.m, k), uabx)), by = hn::Sub(by, hn::Mul(hn::Mul(A.m, k), uaby));
     }
     if constexpr (SPS) {
-      const terms::V2<V> sg = terms::reynolds_stress(A.R, terms::Sym2<V>{gather(q.rxx, g), gather(q.rxy, g), gather(q.ryy, g)}, g.gx, g.gy);
+      const terms::V2<V> sg = terms::reynolds_stress(A.R, terms::Sym2<V>{field1<kRRxx>(q.rxx, g, c), field1<kRRxy>(q.rxy, g, c), field1<kRRyy>(q.ryy, g, c)}, g.gx, g.gy);
       ax = hn::Sub(ax, hn::Mul(mb, sg.x)), ay = hn::Sub(ay, hn::Mul(mb, sg.y));
       bx = hn::Add(bx, hn::Mul(A.m, sg.x)), by = hn::Add(by, hn::Mul(A.m, sg.y));
     }
@@ -519,7 +762,7 @@ struct ForceV {
   void solid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
     const D d;
     const V z = hn::Zero(d);
-    const V Vw = gather(q.V, g);
+    const V Vw = field<kRVol>(q.V, g);
     const V pw = q.extrapolated ? gather(q.p, g)
                                 : terms::wall_pressure(q.hydro_wall, A.p, A.rho, C(d, q.gvx_g), C(d, q.gvy_g), g.rx, g.ry);
     V cgx = g.gx, cgy = g.gy;
@@ -530,7 +773,7 @@ struct ForceV {
     terms::V2<V> acc = terms::wall_force(Vw, A.rho, A.p, pw, A.mu_wall2, g.rg, g.r2eta, cgx, cgy,
                                          hn::Sub(A.vx, gather(q.gvx, g)), hn::Sub(A.vy, gather(q.gvy, g)), z);
     if (q.av) {
-      const V ur = hn::Add(hn::Mul(hn::Sub(A.vx, gather(q.vx, g)), g.rx), hn::Mul(hn::Sub(A.vy, gather(q.vy, g)), g.ry));
+      const V ur = hn::Add(hn::Mul(hn::Sub(A.vx, field<kRVx>(q.vx, g)), g.rx), hn::Mul(hn::Sub(A.vy, field<kRVy>(q.vy, g)), g.ry));
       const V pi = terms::artificial_viscosity(C(d, q.ach), ur, A.rho, g.r2eta, z);
       acc.x = hn::Sub(acc.x, hn::Mul(hn::Mul(hn::Mul(A.rho, Vw), pi), g.gx));
       acc.y = hn::Sub(acc.y, hn::Mul(hn::Mul(hn::Mul(A.rho, Vw), pi), g.gy));
@@ -617,8 +860,8 @@ struct ShepardV {
     return {hn::Set(d, q.m[a]), hn::Div(hn::Set(d, q.m[a]), hn::Set(d, q.rho[a])), hn::Set(d, q.ph[a]), z, z};
   }
   void fluid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
-    const V mb = gather(q.m, g), rhob = gather(q.rho, g);
-    const auto same = hn::Eq(A.ph, gather(q.ph, g));
+    const V mb = field<kRM>(q.m, g), rhob = field<kRRho>(q.rho, g);
+    const auto same = hn::Eq(A.ph, field<kRPh>(q.ph, g));
     const V w = hn::IfThenElseZero(same, g.w);
     A.num = hn::Add(A.num, hn::Mul(mb, w));
     A.den = hn::Add(A.den, hn::Mul(hn::Div(mb, rhob), w));
@@ -748,6 +991,33 @@ const float* Inputs<float>::of(const std::vector<double>& v, int slot) {
   return out;
 }
 
+// The records of the double-precision passes (Frame::rec0, rec1) in v, 64-byte aligned: for each
+// particle the 8 arrays of `src` (a null array gives zeros).
+const double* records(std::vector<double>& v, std::size_t n, const double* const (&src)[detail::kRecLen]) {
+  v.resize(detail::kRecLen * n + detail::kRecLen);
+  double* rec = aligned64(v);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < detail::kRecLen; ++k) rec[detail::kRecLen * i + k] = src[k] ? src[k][i] : 0.0;
+  return rec;
+}
+
+// record 0 (detail::Rec0), with the volumes and phases given (or zeros)
+const double* record0(System& S, const double* vol, const double* phase) {
+  const Particles& P = S.P;
+  const double* const src[detail::kRecLen] = {P.x.data(), P.y.data(), P.vx.data(), P.vy.data(), P.mass.data(), vol, P.rho.data(), phase};
+  return records(S.scratch.rec0, P.size(), src);
+}
+
+// record 1 (detail::Rec1) of the force pass, the fields the model uses (or zeros)
+const double* record1(System& S, bool kgc, bool sps) {
+  const Scratch& Q = S.scratch;
+  auto d = [](const std::vector<double>& v, bool on) { return on ? v.data() : nullptr; };
+  const double* const src[detail::kRecLen] = {Q.qxx.data(), d(Q.qxy, kgc), d(Q.qyy, kgc), d(Q.tr, kgc),
+                                               Q.mu.data(), d(Q.rxx, sps), d(Q.rxy, sps), d(Q.ryy, sps)};
+  return records(S.scratch.rec1, S.P.size(), src);
+}
+
 // the slots of the float copies
 enum Slot : int { kVx, kVy, kM, kV, kRho, kPh, kInvRho, kP, kMu, kMuWall, kQxx, kQxy, kQyy, kTr, kRxx, kRxy, kRyy,
                   kGvx, kGvy, kCxx, kCxy, kCyy, kGrx, kGry, kSlots };
@@ -762,6 +1032,7 @@ detail::DensityArgs<T> density_args(System& S, const DensityFlags& f) {
   q.vx = in.of(P.vx, kVx), q.vy = in.of(P.vy, kVy), q.m = in.of(P.mass, kM), q.V = in.of(Q.vol, kV);
   q.rho = in.of(P.rho, kRho), q.ph = in.of(Q.phase, kPh);
   q.acc = Q.acc.data();
+  q.fr.rec0 = record0(S, Q.vol.data(), Q.phase.data());
   q.ws_on = f.kernel_sum;
   q.diffusion = f.diffusion;
   q.two_dhc = 2.0 * S.model().delta_sph * S.K.h * S.c0;
@@ -778,6 +1049,8 @@ detail::ForceArgs<T> force_args(System& S, const detail::DensityArgs<T>* reuse =
   const bool kgc = m.kernel_correction, sps = P.turbulence;
   detail::ForceArgs<T> q{};
   q.fr = frame_of(S);
+  q.fr.rec0 = reuse ? reuse->fr.rec0 : record0(S, Q.vol.data(), Q.phase.data());
+  q.fr.rec1 = record1(S, kgc, sps);
   if (reuse) {
     q.vx = reuse->vx, q.vy = reuse->vy, q.m = reuse->m, q.V = reuse->V, q.rho = reuse->rho, q.ph = reuse->ph;
   } else {
@@ -842,6 +1115,7 @@ void wall_sums_pass(System& S) {
     Inputs<T> in{S};
     detail::WallArgs<T> q{};
     q.fr = frame_of(S);
+    q.fr.rec0 = record0(S, nullptr, nullptr);
     q.vx = in.of(P.vx, kVx), q.vy = in.of(P.vy, kVy), q.rho = in.of(P.rho, kRho), q.p = in.of(P.p, kP);
     q.grx = in.of(Q.grx, kGrx), q.gry = in.of(Q.gry, kGry);
     q.num = Q.wnum.data(), q.den = Q.wden.data(), q.ux = Q.wux.data(), q.uy = Q.wuy.data();
@@ -858,6 +1132,7 @@ void shepard_pass(System& S) {
     Inputs<T> in{S};
     detail::ShepardArgs<T> q{};
     q.fr = frame_of(S);
+    q.fr.rec0 = record0(S, nullptr, Q.phase.data());
     q.m = in.of(S.P.mass, kM), q.rho = in.of(S.P.rho, kRho), q.ph = in.of(Q.phase, kPh);
     q.num = Q.wnum.data(), q.den = Q.wden.data();
     return q;

@@ -9,6 +9,12 @@
 // two neighbours, and no round runs neighbouring strips at once, so no two threads write one
 // particle and every sum is added in one fixed order, whatever the number of threads.
 //
+// A vector of neighbours is read from packed records built once a pass (8 doubles a particle:
+// position, velocity, mass, volume, density and phase; the force pass adds a second record of its
+// stresses and viscosity): one aligned load a neighbour and an in-register transpose, instead of a
+// gather a field. On AVX-512 the neighbours' share of the density pass is transposed back and
+// added with one vector read-modify-write a neighbour.
+//
 // It is vectorised with Google Highway, compiled for several instruction sets (AVX-512, AVX2,
 // SSE4 and the one-lane scalar target) and chosen at run time (pair_simd_target names it); a
 // one-pair path is the scalar target. Results are the same with any number of threads; between

@@ -37,8 +37,17 @@ struct Scratch {
   std::vector<std::uint32_t> order;   // the cell sort's permutation
   std::vector<double> wnum, wden, wux, wuy;  // sums over neighbours (wall pass, Shepard filter)
   std::vector<double> acc;                   // the density pass's sums, a record a particle
+  // the pair passes' neighbour records (double precision, pair_passes.cpp): 8 values a particle,
+  // 64-byte aligned within the vector
+  std::vector<double> rec0, rec1;
   std::array<std::vector<float>, 24> single;  // single-precision copies of a pass's inputs (mixed precision)
 };
+
+/// v's elements from its first 64-byte boundary on (v is sized for 8 doubles more than it holds).
+inline double* aligned64(std::vector<double>& v) {
+  const auto addr = reinterpret_cast<std::uintptr_t>(v.data());
+  return v.data() + ((64 - addr % 64) % 64) / sizeof(double);
+}
 
 /// Wall-clock seconds spent in each part of the step, for summary.json.
 struct StepTimes {
