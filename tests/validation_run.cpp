@@ -345,7 +345,8 @@ TEST(Run, UnstableRunStopsWithExit3AndNamesTheParticle) {
 
 TEST(Run, KilledRunResumesFromItsLastCheckpoint) {
   const std::string whole = tmp("kwhole"), killed = tmp("killed");
-  const std::string args = kFlume + " --set output.checkpoint_interval=0.05";
+  // long enough (0.8 s simulated) that the run is still going a moment after its first checkpoint
+  const std::string args = kFlume + " --set output.checkpoint_interval=0.05 --set time.end=0.8";
   ASSERT_EQ(sh("run " + src("cases/paper/fig5-u03.toml") + " --out " + whole + args), 0);
   // start, wait for a checkpoint, then SIGKILL (no handler runs)
   const std::string cmd = std::string(BOOMSPH_EXE) + " run " + src("cases/paper/fig5-u03.toml") + " --out " + killed +
@@ -355,8 +356,8 @@ TEST(Run, KilledRunResumesFromItsLastCheckpoint) {
   long pid = 0;
   ASSERT_EQ(std::fscanf(p, "%ld", &pid), 1);
   ::pclose(p);
-  for (int i = 0; i < 600 && !fs::exists(killed + "/checkpoint.bin"); ++i) ::usleep(50000);
-  ::usleep(200000);
+  for (int i = 0; i < 3000 && !fs::exists(killed + "/checkpoint.bin"); ++i) ::usleep(10000);
+  ::usleep(100000);
   ::kill(static_cast<pid_t>(pid), SIGKILL);
   for (int i = 0; i < 100 && ::kill(static_cast<pid_t>(pid), 0) == 0; ++i) ::usleep(50000);
   ASSERT_TRUE(fs::exists(killed + "/checkpoint.bin"));

@@ -23,7 +23,11 @@ void ThreadGovernor::before_step() {
 
 void ThreadGovernor::after_step() {
   if (max_ <= 1) return;
-  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  record(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
+}
+
+void ThreadGovernor::record(double dt) {
+  if (max_ <= 1) return;
   ++counter_;
   switch (phase_) {
     case Phase::Start:
@@ -49,6 +53,15 @@ void ThreadGovernor::after_step() {
       break;
     case Phase::TimeOther:
       if (counter_ > 1) sum_other_ += dt;
+      if (const long timed = counter_ - 1; timed >= kGiveUpSteps && timed < kWindow &&
+                                            sum_other_ > kGiveUp * sum_current_ * static_cast<double>(timed) / kWindow) {
+        // clearly slower already: back to the current count, and look again later
+        use(other_);
+        wait_ = std::min(wait_ * 2, 12800L);
+        phase_ = Phase::Settled;
+        counter_ = 0;
+        break;
+      }
       if (counter_ > kWindow) {
         // keep the new count if it was clearly faster (5%), else go back and look again later
         if (sum_other_ < 0.95 * sum_current_) {

@@ -6,7 +6,8 @@
 // T threads can be much slower than fewer. Now and then the governor times a few steps with one
 // thread less (or, after it dropped one, with one more) and keeps the faster; when the choice
 // stands it waits twice as long before it looks again, so on a quiet machine it costs well under
-// a percent.
+// a percent. A look at a count that is clearly slower (by half again, over at least 5 steps) ends
+// early, so that a busy core costs a few slow steps a look, not a whole window.
 #include <chrono>
 
 namespace boomsph {
@@ -18,14 +19,20 @@ public:
   /// Call around every step.
   void before_step();
   void after_step();
+  /// after_step with the step's wall time given (s): what after_step does with the time it took.
+  void record(double step_seconds);
   int threads() const { return current_; }
+  /// Steps timed in a window (each count's first step after a change is not timed).
+  static constexpr long kWindow = 30;
+  /// A look ends early once this many steps of the other count took kGiveUp times the current's.
+  static constexpr long kGiveUpSteps = 5;
+  static constexpr double kGiveUp = 1.5;
 
 private:
   enum class Phase { Start, Settled, TimeCurrent, TimeOther };
   int max_ = 0, current_ = 0, other_ = 0;
   Phase phase_ = Phase::Start;
   long wait_ = 40, counter_ = 0;  // steps until the next look, and the steps of the current phase
-  static constexpr long kWindow = 30;
   double sum_current_ = 0, sum_other_ = 0;
   std::chrono::steady_clock::time_point t0_;
   void use(int n);
