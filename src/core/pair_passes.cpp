@@ -250,7 +250,9 @@ HWY_INLINE void load_fields(D d, const double* rec, const std::uint32_t* idx, st
   if constexpr (sizeof(hn::TFromD<D>) == 8) {
     load_records(d, rec, idx, m, f);
     separate(d, f);
-  } else if constexpr (has_records<D>()) {
+  }
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  else if constexpr (has_records<D>()) {
     const hn::Half<D> dh;
     const hn::Rebind<double, decltype(dh)> dd;
     VecT<decltype(dd)> lo[kRecLen], hi[kRecLen];
@@ -259,7 +261,9 @@ HWY_INLINE void load_fields(D d, const double* rec, const std::uint32_t* idx, st
     separate(dd, lo);
     separate(dd, hi);
     for (std::size_t k = 0; k < kRecLen; ++k) f[k] = hn::Combine(d, hn::DemoteTo(dh, hi[k]), hn::DemoteTo(dh, lo[k]));
-  } else {
+  }
+#endif
+  else {
     (void)d, (void)rec, (void)idx, (void)m, (void)f, (void)separate;
   }
 }
