@@ -121,7 +121,7 @@ struct Geo {
   V rx, ry, r2, w, f, gx, gy, rg, r2eta;
   hn::Mask<D> in;  // within the support
   std::size_t m;   // the neighbours in this vector
-  V b[kRecLen];    // double precision: the neighbours' record 0 (Rec0), a field a vector
+  V b[kRecLen];    // the neighbours' record 0 (Rec0), a field a vector, where has_records<D>()
 };
 
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
@@ -432,9 +432,9 @@ HWY_INLINE void scatter_add(const Geo<D>& g, const std::uint32_t* idx, double* c
   });
 }
 
-// The same into records of K sums a particle: rec[idx[lane] K + j] += vals[j][lane]. With 8
-// double lanes and K >= 8, the first 8 values of a lane are transposed into one vector and added
-// with one read-modify-write (each sum gets the same additions in the same order).
+// The same into records of K sums a particle: rec[idx[lane] K + j] += vals[j][lane]. On AVX-512
+// (8 double or 16 float lanes) with K >= 8, the first 8 values of a lane are transposed into one
+// vector and added with one read-modify-write (each sum gets the same additions in the same order).
 template <class D, std::size_t K>
 HWY_INLINE void scatter_add_records(const Geo<D>& g, const std::uint32_t* idx, double* rec, const VecT<D> (&vals)[K]) {
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
@@ -718,7 +718,7 @@ struct ForceV {
     const V z = hn::Zero(d), one = C(d, 1.0);
     const V vxb = field<kRVx>(q.vx, g), vyb = field<kRVy>(q.vy, g), mb = field<kRM>(q.m, g), rhob = field<kRRho>(q.rho, g);
     const V phb = field<kRPh>(q.ph, g);
-    // the force pass's record 1 of the neighbours (double precision)
+    // the neighbours' record 1 (Rec1), where has_records<D>()
     V c[kRecLen];
     if constexpr (has_records<D>()) load_fields(d, q.fr.rec1, idx, g.m, c);
     const V uabx = hn::Sub(A.vx, vxb), uaby = hn::Sub(A.vy, vyb);
@@ -995,7 +995,7 @@ const float* Inputs<float>::of(const std::vector<double>& v, int slot) {
   return out;
 }
 
-// The records of the double-precision passes (Frame::rec0, rec1) in v, 64-byte aligned: for each
+// The neighbours' records of the passes (Frame::rec0, rec1) in v, 64-byte aligned: for each
 // particle the 8 arrays of `src` (a null array gives zeros).
 const double* records(std::vector<double>& v, std::size_t n, const double* const (&src)[detail::kRecLen]) {
   v.resize(detail::kRecLen * n + detail::kRecLen);

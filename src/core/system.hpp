@@ -37,8 +37,8 @@ struct Scratch {
   std::vector<std::uint32_t> order;   // the cell sort's permutation
   std::vector<double> wnum, wden, wux, wuy;  // sums over neighbours (wall pass, Shepard filter)
   std::vector<double> acc;                   // the density pass's sums, a record a particle
-  // the pair passes' neighbour records (double precision, pair_passes.cpp): 8 values a particle,
-  // 64-byte aligned within the vector
+  // the pair passes' neighbour records (pair_passes.cpp): 8 doubles a particle, 64-byte aligned
+  // within the vector
   std::vector<double> rec0, rec1;
   std::array<std::vector<float>, 24> single;  // single-precision copies of a pass's inputs (mixed precision)
 };
