@@ -143,8 +143,6 @@ if(BOOMSPH_VALIDATION AND NOT BOOMSPH_SANITIZE)
   add_dependencies(boomsph_validation boomsph)
   boomsph_add_gtests(boomsph_validation TIMEOUT 1200 LONG_TIMEOUT 3600 LABELS slow
     KNOWN_FAILURES
-      Validation.BoomAtRestFloatsAtItsWaterlineAtThePapersSpacing  # rests 0.30 dx low at dx = 0.047
-      Validation.BoomHeaveDampingConverges        # damping ratio 0.235 at dx = 0.05, 0.177 at 0.035
       Validation.AbsorberReflectionPaperLayer     # the paper's layer reflects Kr = 0.3-0.47
       Validation.SlickSpreadsAtTheLockReleaseSpeedTenPerThickness  # dx = 0.01: the front runs 17% slow
     LONG

@@ -13,6 +13,11 @@
 
 namespace boomsph {
 
+/// How many dx-wide cells a region `extent` long is filled with: the nearest whole number, a half
+/// rounded down, so that the last cell's centre lies strictly inside the extent (on its edge it
+/// would coincide with a neighbouring region's particle).
+inline double cells_along(double extent, double dx) { return std::floor(extent / dx + 0.5 - 1e-9); }
+
 using Polygon = std::vector<Vec2>;
 
 struct FluidRegion {
@@ -192,10 +197,15 @@ struct Case : Model {
   CurrentDef current;
   MeasureDef measure;
 
-  /// The flume's length: flume.length, or for a current flume (periodic) the nearest whole number
-  /// of particle spacings, so that the water and the bottom repeat across the seam.
+  /// The flume's length as built: a whole number of particle spacings, flume.length to within
+  /// dx/2, as its water's depth is. The water then fills it from wall to wall: its columns'
+  /// cells end at the end wall's face. (With the wall at flume.length, the last column stood
+  /// closer than 0.9 dx to the wall and was removed, or a gap was left: the water lay up to dx/2
+  /// of the flume's length short, and its level low by as much times depth / length; a boom at
+  /// rest at dx = 0.047 floated 0.3 dx low.) A current flume (periodic) takes the nearest whole
+  /// number, so that the water and the bottom repeat across the seam.
   double flume_length() const {
-    if (!current.enabled) return flume.length;
+    if (!current.enabled) return std::max(1.0, cells_along(flume.length, dx)) * dx;
     return std::max(1.0, std::round(flume.length / dx)) * dx;
   }
 };

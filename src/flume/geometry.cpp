@@ -9,12 +9,6 @@
 
 namespace boomsph {
 
-double cells_along(double extent, double dx) {
-  // to the nearest whole number, a half rounded down: the last cell's centre then lies strictly
-  // inside the extent (on its edge it would coincide with a neighbouring region's particle)
-  return std::floor(extent / dx + 0.5 - 1e-9);
-}
-
 void fill_region(const FluidRegion& r, double dx, std::vector<Vec2>& out) {
   Vec2 lo = r.min, hi = r.max;
   if (!r.is_box) {

@@ -20,10 +20,6 @@ inline bool point_in_polygon(const Polygon& poly, const Vec2& q) {
   return in;
 }
 
-/// How many dx-wide cells a region `extent` long is filled with: the nearest whole number, a half
-/// rounded down.
-double cells_along(double extent, double dx);
-
 /// The centres of the dx x dx lattice cells inside a region (box or polygon), appended to out:
 /// round(extent / dx) cells along each side of its bounding box, from its lower corner.
 /// Throws CaseError (naming r.where) when the region would hold more than 2e8 particles.

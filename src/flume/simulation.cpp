@@ -210,13 +210,14 @@ void place_walls(const Case& c, Seeder& S) {
   } else if (c.flume.enabled) {
     const FlumeDef& f = c.flume;
     const int L = f.layers;
-    const long nx = std::lround(f.length / dx), ny = std::lround(f.wall_height / dx);
+    const double length = c.flume_length();
+    const long nx = std::lround(length / dx), ny = std::lround(f.wall_height / dx);
     for (int k = 0; k < L; ++k) {
       const double off = (k + 0.5) * dx;
       for (long i = -2 * L; i < nx + L; ++i) S.wall((static_cast<double>(i) + 0.5) * dx, -off);
       for (long j = 0; j < ny; ++j) {
         const double y = (static_cast<double>(j) + 0.5) * dx;
-        S.wall(f.length + off, y);
+        S.wall(length + off, y);
         if (!c.wavemaker.enabled) S.wall(-off, y);
       }
     }
