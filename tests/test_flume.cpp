@@ -110,6 +110,45 @@ TEST(Flume, VerletSchemeMovesTheBodiesAndReleasesOil) {
 // water is filled to the nearest whole cell, here 13 rows of 0.05 m for a depth of 0.63 m, so its
 // top lies 0.02 m above flume.depth; rows made half a spacing above flume.depth would overlap the
 // water's top row and never be made (they were not, and no oil came in).
+// The water fills a walled flume from wall to wall: its columns' cells end at the right wall's
+// face, a whole number of spacings from x = 0 (within dx/2 of flume.length), and none is removed
+// for standing too close to the wall, whether or not dx divides the length (3 m: 0.05 does,
+// 0.047 does not; with the wall at x = 3 m the last column stood 0.83 dx from it and was removed).
+TEST(Flume, WaterFillsTheFlumeFromWallToWall) {
+  for (const double dx : {0.05, 0.047, 0.035}) {
+    const Case c = parse_case(std::string(R"toml(
+[case]
+name = "tank"
+[resolution]
+dx = )toml") + std::to_string(dx) + R"toml(
+[[phases]]
+name = "water"
+rho0 = 1000.0
+nu = 1.0e-6
+[time]
+end = 1.0
+[flume]
+length = 3.0
+depth = 1.5
+wall_height = 2.0
+)toml",
+                              "tank.toml", {});
+    const Simulation sim(c);
+    const Particles& P = sim.particles();
+    const double columns = std::floor(3.0 / dx + 0.5 - 1e-9), rows = std::floor(1.5 / dx + 0.5 - 1e-9);
+    std::size_t fluid = 0;
+    double fluid_max = -1e300, wall_min = 1e300;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (P.is_fluid(i)) ++fluid, fluid_max = std::max(fluid_max, P.x[i]);
+      else if (P.y[i] > 0) wall_min = std::min(wall_min, P.x[i] > 1.5 ? P.x[i] : 1e300);
+    }
+    EXPECT_EQ(fluid, static_cast<std::size_t>(columns * rows)) << "dx = " << dx;
+    EXPECT_NEAR(fluid_max, (columns - 0.5) * dx, 1e-9) << "dx = " << dx;
+    EXPECT_NEAR(wall_min - fluid_max, dx, 1e-9) << "the right wall's first layer, dx = " << dx;
+    EXPECT_NEAR(c.flume_length(), 3.0, 0.5 * dx);
+  }
+}
+
 TEST(Flume, InletReleasesAboveWaterFilledAboveTheDepth) {
   for (const char* depth : {"flume.depth=0.6", "flume.depth=0.63"}) {
     Simulation sim(small_flume({depth, "wavemaker.amplitude=0", "boom.speed=0.01", "inlet.duration=0.15"}));
