@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -154,4 +156,37 @@ TEST(Validation, ArrestedFrontHasBenjaminsThickness) {
   EXPECT_NEAR(f.head / f.benjamin, 1.0, 0.2) << "head " << f.head << " m against Benjamin's " << f.benjamin
                                              << " m at c = " << f.c << " m/s (Fr " << f.fr << ")";
   EXPECT_LT(std::abs(f.drift), 0.02) << "the nose drifts at " << f.drift << " m/s";
+}
+
+namespace {
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+// The onset of drainage (cases/validation/drainage-onset.toml): the stepped test's first-loss
+// speed within 0.05 m/s of the draft's densimetric Froude criterion, U / sqrt(g' D) = 0.5 with the
+// run's own draft D (Wilkinson 1972; Lau & Moir 1979): 0.30 m/s for the light oil behind a
+// 0.24-m barrier. 0.05 m/s is the bound and a step and a half of the staircase. At
+// dx = 0.02 (13 minutes on one core, so a long test) it fails in both models (docs/validation.md,
+// "Drainage onset"; 2026-12-23): the consistent model loses oil from the first step, 0.20 m/s,
+// the literal one not until 0.41 m/s.
+TEST(Validation, DrainageOnsetAtTheDraftsFroudeNumber) {
+  const std::string out = vt::temp_dir("drainage-onset");
+  ASSERT_EQ(vt::boomsph("--threads 2 critical " + vt::source("cases/validation/drainage-onset.toml") +
+                        " --param current.speed --method stepped --lo 0.20 --hi 0.41 --step 0.03 --hold 6 --settle 6"
+                        " --set resolution.dx=0.02 --out " + out),
+            0);
+  const auto j = read_json(out + "/critical.json");
+  fs::remove_all(out);
+  const double D = j["boom_draft"].get<double>();
+  EXPECT_NEAR(D, 0.24, 1e-9);
+  const double g_reduced = kG * (1 - j["rho_oil"].get<double>() / j["rho_water"].get<double>());
+  const double criterion = 0.5 * std::sqrt(g_reduced * D);
+  ASSERT_FALSE(j["first_loss_speed"].is_null()) << "no loss up to 0.41 m/s; the criterion: " << criterion << " m/s";
+  EXPECT_NEAR(j["first_loss_speed"].get<double>(), criterion, 0.05)
+      << "first loss at " << j["first_loss_speed"] << " m/s against " << criterion << " m/s";
 }
