@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -165,20 +166,15 @@ nlohmann::json read_json(const std::string& path) {
   return nlohmann::json::parse(in);
 }
 
-}  // namespace
-
-// The onset of drainage (cases/validation/drainage-onset.toml): the stepped test's first-loss
-// speed within 0.05 m/s of the draft's densimetric Froude criterion, U / sqrt(g' D) = 0.5 with the
-// run's own draft D (Wilkinson 1972; Lau & Moir 1979): 0.30 m/s for the light oil behind a
-// 0.24-m barrier. 0.05 m/s is the bound and a step and a half of the staircase. At
-// dx = 0.02 (13 minutes on one core, so a long test) it fails in both models (docs/validation.md,
-// "Drainage onset"; 2026-12-23): the consistent model loses oil from the first step, 0.20 m/s,
-// the literal one not until 0.41 m/s.
-TEST(Validation, DrainageOnsetAtTheDraftsFroudeNumber) {
-  const std::string out = vt::temp_dir("drainage-onset");
-  ASSERT_EQ(vt::boomsph("--threads 2 critical " + vt::source("cases/validation/drainage-onset.toml") +
-                        " --param current.speed --method stepped --lo 0.20 --hi 0.41 --step 0.03 --hold 6 --settle 6"
-                        " --set resolution.dx=0.02 --out " + out),
+/// Run drainage-onset.toml's staircase at dx = 0.02 from lo to hi (steps of 0.03 m/s, each held
+/// 6 s) with the extra overrides, and return its first-loss speed less the draft's Froude
+/// criterion 0.5 sqrt(g' D) for the run's own draft and densities (NaN if no loss).
+double drainage_onset_error(const std::string& name, double lo, double hi, const std::string& extra) {
+  const std::string out = vt::temp_dir(name);
+  EXPECT_EQ(vt::boomsph("--threads 2 critical " + vt::source("cases/validation/drainage-onset.toml") +
+                        " --param current.speed --method stepped --lo " + std::to_string(lo) + " --hi " +
+                        std::to_string(hi) + " --step 0.03 --hold 6 --settle 6 --set resolution.dx=0.02" + extra +
+                        " --out " + out),
             0);
   const auto j = read_json(out + "/critical.json");
   fs::remove_all(out);
@@ -186,7 +182,33 @@ TEST(Validation, DrainageOnsetAtTheDraftsFroudeNumber) {
   EXPECT_NEAR(D, 0.24, 1e-9);
   const double g_reduced = kG * (1 - j["rho_oil"].get<double>() / j["rho_water"].get<double>());
   const double criterion = 0.5 * std::sqrt(g_reduced * D);
-  ASSERT_FALSE(j["first_loss_speed"].is_null()) << "no loss up to 0.41 m/s; the criterion: " << criterion << " m/s";
-  EXPECT_NEAR(j["first_loss_speed"].get<double>(), criterion, 0.05)
-      << "first loss at " << j["first_loss_speed"] << " m/s against " << criterion << " m/s";
+  const double first = j["first_loss_speed"].is_null() ? std::nan("") : j["first_loss_speed"].get<double>();
+  std::cout << name << ": first loss at " << first << " m/s against the criterion's " << criterion << " m/s\n";
+  return first - criterion;
+}
+
+}  // namespace
+
+// The onset of drainage (cases/validation/drainage-onset.toml): the stepped test's first-loss
+// speed within 0.05 m/s of the draft's densimetric Froude criterion, U / sqrt(g' D) = 0.5 with the
+// run's own draft D (Wilkinson 1972; Lau & Moir 1979): 0.30 m/s for the light oil behind the
+// 0.24-m barrier, 0.21 m/s for an oil of 925 kg/m^3. 0.05 m/s is the bound and a step and
+// a half of the staircase. At dx = 0.02 each takes 13 minutes on one core, so they are long tests
+// (docs/validation.md, "Drainage onset"; measured 2026-12-23):
+// - the light oil in the consistent model fails: first loss at the first step, 0.20 m/s, its
+//   slick dispersed;
+// - the 925-kg/m^3 oil in the literal model (C_p = 0.2, mu_a + mu_b) passes: first loss at
+//   0.20 m/s, by drainage, the oil at the barrier's face as thick as the draft.
+TEST(Validation, DrainageOnsetAtTheDraftsFroudeNumber) {
+  const double e = drainage_onset_error("drainage-onset", 0.20, 0.41, "");
+  ASSERT_FALSE(std::isnan(e)) << "no loss up to 0.41 m/s";
+  EXPECT_LT(std::abs(e), 0.05);
+}
+
+TEST(Validation, DrainageOnsetAtTheDraftsFroudeNumberHeavierOilLiteralModel) {
+  const double e = drainage_onset_error("drainage-onset-925", 0.11, 0.32,
+                                        " --set phases.1.rho0=925 --set physics.interface_cp=0.2"
+                                        " --set 'physics.interface_viscosity=\"sum\"'");
+  ASSERT_FALSE(std::isnan(e)) << "no loss up to 0.32 m/s";
+  EXPECT_LT(std::abs(e), 0.05);
 }
