@@ -106,10 +106,6 @@ TEST(Flume, VerletSchemeMovesTheBodiesAndReleasesOil) {
   expect_components_move({"time.scheme=\"verlet\"", "physics.kernel_correction=false", "physics.smagorinsky_cs=0"});
 }
 
-// The inlet releases all it should where flume.depth is not a whole number of spacings: the
-// water is filled to the nearest whole cell, here 13 rows of 0.05 m for a depth of 0.63 m, so its
-// top lies 0.02 m above flume.depth; rows made half a spacing above flume.depth would overlap the
-// water's top row and never be made (they were not, and no oil came in).
 // The water fills a walled flume from wall to wall: its columns' cells end at the right wall's
 // face, a whole number of spacings from x = 0 (within dx/2 of flume.length), and none is removed
 // for standing too close to the wall, whether or not dx divides the length (3 m: 0.05 does,
@@ -135,12 +131,12 @@ wall_height = 2.0
                               "tank.toml", {});
     const Simulation sim(c);
     const Particles& P = sim.particles();
-    const double columns = std::floor(3.0 / dx + 0.5 - 1e-9), rows = std::floor(1.5 / dx + 0.5 - 1e-9);
+    const double columns = cells_along(3.0, dx), rows = cells_along(1.5, dx);
     std::size_t fluid = 0;
-    double fluid_max = -1e300, wall_min = 1e300;
+    double fluid_max = -1e300, wall_min = 1e300;  // the last column; the right wall's first layer
     for (std::size_t i = 0; i < P.size(); ++i) {
       if (P.is_fluid(i)) ++fluid, fluid_max = std::max(fluid_max, P.x[i]);
-      else if (P.y[i] > 0) wall_min = std::min(wall_min, P.x[i] > 1.5 ? P.x[i] : 1e300);
+      else if (P.y[i] > 0 && P.x[i] > 1.5) wall_min = std::min(wall_min, P.x[i]);
     }
     EXPECT_EQ(fluid, static_cast<std::size_t>(columns * rows)) << "dx = " << dx;
     EXPECT_NEAR(fluid_max, (columns - 0.5) * dx, 1e-9) << "dx = " << dx;
@@ -149,6 +145,10 @@ wall_height = 2.0
   }
 }
 
+// The inlet releases all it should where flume.depth is not a whole number of spacings: the
+// water is filled to the nearest whole cell, here 13 rows of 0.05 m for a depth of 0.63 m, so its
+// top lies 0.02 m above flume.depth; rows made half a spacing above flume.depth would overlap the
+// water's top row and never be made (they were not, and no oil came in).
 TEST(Flume, InletReleasesAboveWaterFilledAboveTheDepth) {
   for (const char* depth : {"flume.depth=0.6", "flume.depth=0.63"}) {
     Simulation sim(small_flume({depth, "wavemaker.amplitude=0", "boom.speed=0.01", "inlet.duration=0.15"}));

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,6 +36,12 @@ struct Csv {
     return -1;
   }
 };
+
+/// A JSON output file (summary.json, critical.json), parsed.
+inline nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
 
 inline Csv read_csv(const std::string& path) {
   Csv c;

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "io/output.hpp"
@@ -32,11 +31,6 @@ std::string last_snapshot(const std::string& dir) {
   return entries.empty() ? std::string() : tu::slurp(dir + "/" + entries.back().second);
 }
 
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
 }  // namespace
 
 TEST(Current, StopAndResumeIsBitIdentical) {
@@ -46,12 +40,12 @@ TEST(Current, StopAndResumeIsBitIdentical) {
   // stopped once before the oil behind the boom reaches the sink (about t = 1 s) and once after
   ASSERT_EQ(vt::boomsph("--threads 2 run " + c + " --out " + parts + " --no-progress --stop-after-steps 700"), 143);
   {
-    const auto s = read_json(parts + "/summary.json");
+    const auto s = vt::read_json(parts + "/summary.json");
     EXPECT_EQ(s["oil_removed_particles"], 0) << "the first stop should come before the sink takes oil out";
   }
   ASSERT_EQ(vt::boomsph("--threads 1 resume " + parts + " --no-progress --stop-after-steps 2000"), 143);
   {
-    const auto s = read_json(parts + "/summary.json");
+    const auto s = vt::read_json(parts + "/summary.json");
     EXPECT_GT(s["oil_removed_particles"].get<long>(), 0) << "the second stop should come after the sink took oil out";
   }
   ASSERT_EQ(vt::boomsph("--threads 2 resume " + parts + " --no-progress"), 0);
@@ -59,7 +53,7 @@ TEST(Current, StopAndResumeIsBitIdentical) {
   ASSERT_FALSE(a.empty());
   EXPECT_TRUE(a == last_snapshot(parts)) << "the resumed run differs from the uninterrupted one";
   EXPECT_EQ(tu::slurp(whole + "/timeseries.csv"), tu::slurp(parts + "/timeseries.csv"));
-  const auto s = read_json(whole + "/summary.json");
+  const auto s = vt::read_json(whole + "/summary.json");
   EXPECT_GT(s["oil_removed"].get<double>(), 0.0);
   EXPECT_LT(s["oil_mass_error"].get<double>(), 1e-12);
   EXPECT_NEAR(s["current_target"].get<double>(), 0.3, 1e-12);
@@ -91,7 +85,7 @@ TEST(Current, CriticalCurrentSpeedByBisectionAndRamp) {
   tu::put(cs, text);
   ASSERT_EQ(vt::boomsph("--threads 1 critical " + cs + " --param current.speed --lo 0.1 --hi 1.0 --tol 0.5 --out " + d), 0);
   {
-    const auto j = read_json(d + "/critical.json");
+    const auto j = vt::read_json(d + "/critical.json");
     EXPECT_EQ(j["method"], "bisection");
     EXPECT_TRUE(j["converged"].get<bool>());
     EXPECT_DOUBLE_EQ(j["froude_speed"].get<double>(), j["critical_value"].get<double>());
@@ -99,12 +93,12 @@ TEST(Current, CriticalCurrentSpeedByBisectionAndRamp) {
   const double lo = 0.2, rate = 0.5;
   ASSERT_EQ(vt::boomsph("--threads 1 critical " + cs + " --param current.speed --method ramp --lo 0.2 --hi 2.0 --ramp 0.5 --out " + d),
             0);
-  const auto j = read_json(d + "/critical.json");
+  const auto j = vt::read_json(d + "/critical.json");
   EXPECT_EQ(j["method"], "ramp");
   EXPECT_DOUBLE_EQ(j["ramp"].get<double>(), rate);
   ASSERT_TRUE(j["converged"].get<bool>()) << j.dump(2);
   const std::string run = d + "/" + j["runs"][0]["run"].get<std::string>();
-  const auto s = read_json(run + "/summary.json");
+  const auto s = vt::read_json(run + "/summary.json");
   const double t_rise = s["speed_rise_start"].get<double>(), t_fail = s["failure_time"].get<double>();
   EXPECT_LT(t_rise, 0.01) << "the slick lies against the boom: the rise starts at the first step";
   EXPECT_DOUBLE_EQ(j["critical_value"].get<double>(), s["failure_speed"].get<double>());
@@ -139,7 +133,7 @@ TEST(Current, CriticalCurrentSpeedStepped) {
   ASSERT_EQ(vt::boomsph("--threads 1 critical " + cs +
                         " --param current.speed --method stepped --lo 0.2 --hi 1.0 --step 0.2 --hold 1 --settle 0.5 --out " + d),
             0);
-  const auto j = read_json(d + "/critical.json");
+  const auto j = vt::read_json(d + "/critical.json");
   EXPECT_EQ(j["method"], "stepped");
   EXPECT_EQ(j["failure_rule"], "loss_rate");
   EXPECT_DOUBLE_EQ(j["step"].get<double>(), 0.2);

@@ -7,9 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -161,11 +159,6 @@ TEST(Validation, ArrestedFrontHasBenjaminsThickness) {
 
 namespace {
 
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
 /// Run drainage-onset.toml's staircase at dx = 0.02 from lo to hi (steps of 0.03 m/s, each held
 /// 6 s) with the extra overrides, and return its first-loss speed less the draft's Froude
 /// criterion 0.5 sqrt(g' D) for the run's own draft and densities (NaN if no loss).
@@ -176,7 +169,7 @@ double drainage_onset_error(const std::string& name, double lo, double hi, const
                         std::to_string(hi) + " --step 0.03 --hold 6 --settle 6 --set resolution.dx=0.02" + extra +
                         " --out " + out),
             0);
-  const auto j = read_json(out + "/critical.json");
+  const auto j = vt::read_json(out + "/critical.json");
   fs::remove_all(out);
   const double D = j["boom_draft"].get<double>();
   EXPECT_NEAR(D, 0.24, 1e-9);
