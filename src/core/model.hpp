@@ -52,6 +52,9 @@ struct Model {
   // the interface term of (13)/(16): (1 + C_ab) on the whole pressure ("paper"), or C_ab on the
   // pressure difference of the pair ("difference"), independent of the pressure level
   enum class InterfaceTerm { Paper, Difference } interface_term = InterfaceTerm::Paper;
+  // a fixed repulsion between two phases, in Pa (0: off): the pressure term with this constant in
+  // place of the pair's pressures, across an interface only (terms::interface_repulsion)
+  double interface_pressure = 0.0;
   bool hydrostatic_init = true;
   bool kernel_correction = true;   // corrected kernel gradient in the pressure term (Bonet & Lok)
   Vec2 body_force{0.0, 0.0};       // extra uniform acceleration (Poiseuille driving force)

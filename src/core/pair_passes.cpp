@@ -57,8 +57,8 @@ struct ForceArgs {
   const T *gvx, *gvy;        // solids: ghost velocity
   const T *cxx, *cxy, *cyy;  // the correction matrix L
   double *ax, *ay, *fx, *fy;
-  double cp, ach, gvx_g, gvy_g;
-  bool colagrossi, harmonic, difference, av, no_slip, hydro_wall, extrapolated;
+  double cp, p_i, ach, gvx_g, gvy_g;
+  bool colagrossi, harmonic, difference, repulsion, av, no_slip, hydro_wall, extrapolated;
 };
 
 template <class T>
@@ -738,6 +738,11 @@ struct ForceV {
       ax = hn::Sub(ax, hn::Mul(hn::Mul(mb, dd), g.gx)), ay = hn::Sub(ay, hn::Mul(hn::Mul(mb, dd), g.gy));
       bx = hn::Add(bx, hn::Mul(hn::Mul(A.m, dd), g.gx)), by = hn::Add(by, hn::Mul(hn::Mul(A.m, dd), g.gy));
     }
+    if (q.repulsion) {
+      const V ri = terms::interface_repulsion(same, C(d, q.p_i), A.rho, rhob, z);
+      ax = hn::Sub(ax, hn::Mul(hn::Mul(mb, ri), g.gx)), ay = hn::Sub(ay, hn::Mul(hn::Mul(mb, ri), g.gy));
+      bx = hn::Add(bx, hn::Mul(hn::Mul(A.m, ri), g.gx)), by = hn::Add(by, hn::Mul(hn::Mul(A.m, ri), g.gy));
+    }
     if constexpr (LAM) {
       // (14), with the mean trace of the correction matrices
       const V mu_ab = terms::pair_viscosity(q.harmonic, same, A.mu, field1<kRMu>(q.mu, g, c), C(d, 4.0), C(d, 1e-30));
@@ -1077,6 +1082,8 @@ detail::ForceArgs<T> force_args(System& S, const detail::DensityArgs<T>* reuse =
   q.colagrossi = m.pressure_form == Model::PressureForm::Colagrossi;
   q.harmonic = m.interface_viscosity == Model::InterfaceViscosity::Harmonic;
   q.difference = m.interface_term == Model::InterfaceTerm::Difference;
+  q.repulsion = m.interface_pressure > 0;
+  q.p_i = m.interface_pressure;
   q.av = m.artificial_viscosity > 0;
   q.no_slip = m.wall_no_slip;
   q.hydro_wall = m.wall_pressure == Model::WallPressure::MirrorHydrostatic;

@@ -70,6 +70,16 @@ inline T interface_difference(T cab, T p_a, T p_b, T rho_a, T rho_b) {
   return cab * Abs(p_a - p_b) / (rho_a * rho_b);
 }
 
+/// A fixed repulsion between two phases (physics.interface_pressure = P_I, in Pa): the pressure
+/// term (13) with the constant P_I in place of both pressures, P_I (1/rho_a^2 + 1/rho_b^2), for a
+/// pair of different phases and 0 within one; the factor of g that a gets times -m_b and b times
+/// +m_a. Unlike the paper's (1 + C_ab), it does not grow with depth; it gives the interface a
+/// numerical tension of order P_I h, which vanishes as h does at a fixed P_I (docs/model.md §2.6).
+template <class M, class T>
+inline T interface_repulsion(M same_phase, T p_i, T rho_a, T rho_b, T zero) {
+  return IfThenElse(same_phase, zero, p_i / (rho_a * rho_a) + p_i / (rho_b * rho_b));
+}
+
 /// The pair viscosity of (14): mu_a + mu_b as printed, or, for a pair of two phases with the
 /// harmonic mean (physics.interface_viscosity = "harmonic"), 4 mu_a mu_b / (mu_a + mu_b), twice
 /// their harmonic mean: the stress across an interface is then carried by the less viscous side,

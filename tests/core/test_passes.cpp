@@ -85,13 +85,43 @@ TEST(Passes, CorrectedPressureGradientOfALinearPressureIsExact) {
   EXPECT_GT(n, 300);
 }
 
+// One oil particle (850 kg/m^3, the water's volume) in the middle of a water lattice, in the linear
+// pressure p = p0 + G (H - y) of still water (G = rho_w g). Its pressure acceleration should be
+// -grad p / rho_oil = G / rho_oil upward, more than gravity: it is buoyant. Colagrossi &
+// Landrini's form gives that; the paper's form (13) gives it G / rho_w, the water's, so a lone oil
+// particle in water has no buoyancy (docs/model.md §2.6).
+TEST(Passes, PressureFormDecidesAnOilParticlesBuoyancyInWater) {
+  const double dx = 0.01, p0 = 2000, G = 9810, H = 0.3, rho_oil = 850;
+  for (auto form : {Model::PressureForm::Paper, Model::PressureForm::Colagrossi}) {
+    Model m = testing::water_model(dx);
+    m.phases.push_back({"oil", rho_oil, 3.32e-6, PhaseRole::Oil});
+    m.interface_cp = 0;
+    m.pressure_form = form;
+    Particles P = testing::lattice(30, 30, dx, false);
+    const std::size_t o = 15 * 30 + 15;  // row 15, column 15
+    P.phase[o] = 1, P.rho[o] = rho_oil, P.mass[o] = rho_oil * dx * dx;
+    auto S = testing::make_system(m, std::move(P), 0.5, 20.0);
+    neighbour_search(*S);
+    density_rates(*S);
+    for (std::size_t i = 0; i < S->P.size(); ++i) S->P.p[i] = p0 + G * (H - S->P.y[i]);
+    compute_rates(*S);
+    std::size_t k = 0;
+    while (S->P.id[k] != static_cast<std::int32_t>(o)) ++k;  // the search sorts the particles
+    ASSERT_EQ(S->P.phase[k], 1);
+    const double expected = form == Model::PressureForm::Colagrossi ? G / rho_oil : G / 1000.0;
+    EXPECT_NEAR(S->P.ay[k], expected, 1e-9 * expected) << (form == Model::PressureForm::Colagrossi ? "colagrossi" : "paper");
+    EXPECT_NEAR(S->P.ax[k], 0.0, 1e-9 * expected);
+  }
+}
+
 class Plate : public RigidBody {
 public:
   using RigidBody::RigidBody;
 };
 
 // fluid of two phases in a box of walls, with a body in it, in a disordered state
-std::unique_ptr<System> disordered_tank(Model::PressureForm form, Model::InterfaceTerm term, bool harmonic, bool av) {
+std::unique_ptr<System> disordered_tank(Model::PressureForm form, Model::InterfaceTerm term, bool harmonic, bool av,
+                                        double interface_pressure = 0.0) {
   const double dx = 0.01;
   Model m = testing::water_model(dx);
   m.phases.push_back({"oil", 850.0, 3e-2, PhaseRole::Oil});
@@ -99,6 +129,7 @@ std::unique_ptr<System> disordered_tank(Model::PressureForm form, Model::Interfa
   m.interface_term = term;
   m.interface_viscosity = harmonic ? Model::InterfaceViscosity::Harmonic : Model::InterfaceViscosity::Sum;
   m.artificial_viscosity = av ? 0.1 : 0.0;
+  m.interface_pressure = interface_pressure;
   m.smagorinsky_cs = 0.12;
   Particles P = testing::lattice(24, 20, dx, true);
   std::mt19937 rng(5);
@@ -152,7 +183,7 @@ TEST(Passes, PairForcesConserveMomentum) {
   for (auto form : {Model::PressureForm::Paper, Model::PressureForm::Colagrossi})
     for (auto term : {Model::InterfaceTerm::Paper, Model::InterfaceTerm::Difference})
       for (bool harmonic : {false, true}) {
-        auto S = disordered_tank(form, term, harmonic, harmonic);
+        auto S = disordered_tank(form, term, harmonic, harmonic, harmonic ? 30.0 : 0.0);
         expect_momentum_conserved(*S);
       }
 }

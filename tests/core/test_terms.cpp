@@ -65,6 +65,17 @@ TEST(Terms, InterfaceCoefficientAndTheDifferenceForm) {
                    interface_difference(0.2, 98100.0 + 50, 98100.0, 1000.0, 850.0));
 }
 
+TEST(Terms, InterfaceRepulsionIsThePressureTermAtAFixedPressureAcrossAnInterfaceOnly) {
+  const double pi = 40.0, ra = 1000.0, rb = 850.0, gx = 0.3, gy = -1.7;
+  EXPECT_EQ(interface_repulsion(true, pi, ra, rb, 0.0), 0.0);  // within one phase: nothing
+  // across an interface: (13) with p_a = p_b = P_I (L = I), whatever the pair's own pressures
+  const V2<double> pg = pressure(Sym2<double>{pi / (ra * ra), 0.0, pi / (ra * ra)}, Sym2<double>{pi / (rb * rb), 0.0, pi / (rb * rb)}, gx, gy);
+  EXPECT_DOUBLE_EQ(interface_repulsion(false, pi, ra, rb, 0.0) * gx, pg.x);
+  EXPECT_DOUBLE_EQ(interface_repulsion(false, pi, ra, rb, 0.0) * gy, pg.y);
+  EXPECT_DOUBLE_EQ(interface_repulsion(false, pi, ra, rb, 0.0), interface_repulsion(false, pi, rb, ra, 0.0));
+  EXPECT_GT(interface_repulsion(false, pi, ra, rb, 0.0), 0.0);  // it pushes the pair apart
+}
+
 TEST(Terms, PairViscositySumOrHarmonic) {
   const double mw = 1e-3, mo = 29.85;
   EXPECT_DOUBLE_EQ(pair_viscosity(false, false, mw, mo, 4.0, 1e-300), mw + mo);   // (14) as printed
