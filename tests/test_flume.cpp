@@ -331,6 +331,20 @@ TEST(Flume, AbsorberWeight) {
 }  // namespace
 
 namespace {
+// Every case file shipped under cases/ loads (a renamed or removed key would name the file and
+// line here rather than in a user's run).
+TEST(CaseSets, EveryShippedCaseLoads) {
+  namespace fs = std::filesystem;
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(BOOMSPH_SOURCE_DIR) / "cases")) {
+    if (e.path().extension() != ".toml") continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(load_case(e.path().string()));
+    ++n;
+  }
+  EXPECT_GT(n, 20);
+}
+
 // The two case sets (docs/model.md §6): cases/consistent/ holds the same runs as cases/paper/,
 // file for file, and differs from it only in the interface terms.
 TEST(CaseSets, ConsistentSetIsThePaperSetWithTheConvergingInterfaceTerms) {
@@ -356,6 +370,8 @@ TEST(CaseSets, ConsistentSetIsThePaperSetWithTheConvergingInterfaceTerms) {
     EXPECT_EQ(c.interface_viscosity, Model::InterfaceViscosity::Harmonic);
     EXPECT_EQ(c.interface_cp, 0.0);
     EXPECT_EQ(c.pressure_form, Model::PressureForm::Paper);
+    EXPECT_EQ(p.interface_pressure, 0.0);
+    EXPECT_EQ(c.interface_pressure, 0.0);
     // everything else the same
     EXPECT_EQ(c.name, p.name);
     EXPECT_EQ(c.dx, p.dx);
