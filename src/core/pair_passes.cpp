@@ -733,15 +733,12 @@ struct ForceV {
     const V fa = hn::Neg(hn::Mul(hn::Mul(c1, wbb), A.pscale));
     const V fb = hn::Mul(hn::Mul(c1, A.wb), q.colagrossi ? gather(q.inv_rho, g) : one);
     V ax = hn::Mul(fa, pg.x), ay = hn::Mul(fa, pg.y), bx = hn::Mul(fb, pg.x), by = hn::Mul(fb, pg.y);
-    if (q.difference) {
-      const V dd = terms::interface_difference(cab, A.p, gather(q.p, g), A.rho, rhob);
-      ax = hn::Sub(ax, hn::Mul(hn::Mul(mb, dd), g.gx)), ay = hn::Sub(ay, hn::Mul(hn::Mul(mb, dd), g.gy));
-      bx = hn::Add(bx, hn::Mul(hn::Mul(A.m, dd), g.gx)), by = hn::Add(by, hn::Mul(hn::Mul(A.m, dd), g.gy));
-    }
-    if (q.repulsion) {
-      const V ri = terms::interface_repulsion(same, C(d, q.p_i), A.rho, rhob, z);
-      ax = hn::Sub(ax, hn::Mul(hn::Mul(mb, ri), g.gx)), ay = hn::Sub(ay, hn::Mul(hn::Mul(mb, ri), g.gy));
-      bx = hn::Add(bx, hn::Mul(hn::Mul(A.m, ri), g.gx)), by = hn::Add(by, hn::Mul(hn::Mul(A.m, ri), g.gy));
+    if (q.difference || q.repulsion) {
+      // the interface terms along the plain gradient: a gets -m_b f g, b gets +m_a f g
+      V f = q.difference ? terms::interface_difference(cab, A.p, gather(q.p, g), A.rho, rhob) : z;
+      if (q.repulsion) f = hn::Add(f, terms::interface_repulsion(same, C(d, q.p_i), A.rho, rhob, z));
+      ax = hn::Sub(ax, hn::Mul(hn::Mul(mb, f), g.gx)), ay = hn::Sub(ay, hn::Mul(hn::Mul(mb, f), g.gy));
+      bx = hn::Add(bx, hn::Mul(hn::Mul(A.m, f), g.gx)), by = hn::Add(by, hn::Mul(hn::Mul(A.m, f), g.gy));
     }
     if constexpr (LAM) {
       // (14), with the mean trace of the correction matrices
