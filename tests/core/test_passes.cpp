@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -105,8 +106,10 @@ TEST(Passes, PressureFormDecidesAnOilParticlesBuoyancyInWater) {
     density_rates(*S);
     for (std::size_t i = 0; i < S->P.size(); ++i) S->P.p[i] = p0 + G * (H - S->P.y[i]);
     compute_rates(*S);
-    std::size_t k = 0;
-    while (S->P.id[k] != static_cast<std::int32_t>(o)) ++k;  // the search sorts the particles
+    // the search sorts the particles: find the oil particle by its id
+    const auto it = std::find(S->P.id.begin(), S->P.id.end(), static_cast<std::int32_t>(o));
+    ASSERT_NE(it, S->P.id.end());
+    const auto k = static_cast<std::size_t>(it - S->P.id.begin());
     ASSERT_EQ(S->P.phase[k], 1);
     const double expected = form == Model::PressureForm::Colagrossi ? G / rho_oil : G / 1000.0;
     EXPECT_NEAR(S->P.ay[k], expected, 1e-9 * expected) << (form == Model::PressureForm::Colagrossi ? "colagrossi" : "paper");
