@@ -30,10 +30,8 @@ void CellGrid::init(double xmin_, double ymin_, double xmax_, double ymax_, doub
   }
   ncy = std::max(1, static_cast<int>(ny));
   cell_start.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
-  // Strips of about ncx / 48 columns (at least four, so that a strip's neighbours are mostly its own
-  // and stay in cache): enough strips for the threads of one
-  // machine to share a round, and a fixed partition, so the sums are the same on any thread
-  // count. When periodic, the strip after the last is the first: their number must be 1, 2 or a
+  // Strips of equal width until the particles are sorted (balance_strips then cuts them by
+  // count). When periodic, the strip after the last is the first: their number must be 1, 2 or a
   // multiple of 3 for the three rounds to stay apart.
   const int width = std::max(4, ncx / 48);
   int n = std::max(1, ncx / width);
@@ -65,7 +63,26 @@ bool CellGrid::index_sorted(const std::vector<double>& x, const std::vector<doub
     ++cell_start[cell_of[i] + 1];
   }
   for (std::size_t c = 0; c < nc; ++c) cell_start[c + 1] += cell_start[c];
+  balance_strips();
   return true;
+}
+
+void CellGrid::balance_strips() {
+  const std::uint32_t n = cell_start.back();
+  if (n == 0) return;
+  const auto col_end = [&](int cx) { return cell_start[static_cast<std::size_t>(cx + 1) * static_cast<std::size_t>(ncy)]; };
+  const int target = std::min(ncx, kStripsTarget);
+  strip_column.assign(1, 0);
+  int k = 1;  // the strip being filled ends where the particles before it reach k n / target
+  for (int cx = 0; cx < ncx - 1; ++cx)
+    if (static_cast<double>(col_end(cx)) * target >= static_cast<double>(k) * n) {
+      strip_column.push_back(cx + 1);
+      while (static_cast<double>(col_end(cx)) * target >= static_cast<double>(k) * n) ++k;
+    }
+  strip_column.push_back(ncx);
+  // periodic: 1, 2 or a multiple of 3 strips, so that the rounds stay apart across the seam
+  if (periodic_x && strips() >= 3)
+    while (strips() % 3 != 0) strip_column.erase(strip_column.end() - 2);
 }
 
 int CellGrid::neighbour_columns(int cx, int out[3]) const {
@@ -105,6 +122,7 @@ long CellGrid::build(Particles& P, std::vector<std::uint32_t>& order) {
   }
   if (bad >= 0) return bad;
   counting_sort(cell_of, nc, cell_start, order);
+  balance_strips();
   bool identity = true;
   for (std::size_t i = 0; i < n && identity; ++i) identity = order[i] == i;
   if (!identity) {

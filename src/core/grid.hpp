@@ -3,7 +3,8 @@
 // cells numbered column by column (cell = cx * ncy + cy), so that the particles of one cell, of a
 // column of cells and of a strip of columns are contiguous in memory.
 //
-// The columns are grouped into strips (a fixed number for a grid, whatever the thread count).
+// The columns are grouped into strips of about equal particle counts, cut afresh at each sort from
+// the particles' positions alone (so the same whatever the thread count; balance_strips).
 // A pair pass visits each pair once, from the particle in the lower column (or, in one column,
 // the lower cell; in one cell, the lower index), so a strip's pairs write into that strip and the
 // next one; the fluid's pairs with walls reach one column either way. Strips s and s + 3 never
@@ -47,6 +48,14 @@ struct CellGrid {
   /// without moving them (used on resume). Returns false if they are not in cell order or
   /// one lies outside the domain.
   bool index_sorted(const std::vector<double>& x, const std::vector<double>& y);
+
+  /// Cut the columns into strips of about equal particle counts (kStripsTarget of them, each at
+  /// least one column), from cell_start: called by build and index_sorted, so the strips follow
+  /// the particles and depend on their positions alone, not on the thread count.
+  void balance_strips();
+  // 48: a round of 16 strips to share between threads (the dam break ran 7% faster on two threads
+  // than with strips of equal width; 96 gave no more)
+  static constexpr int kStripsTarget = 48;
 
   /// The (up to 3) x cell indices neighbouring cx, taking periodicity into account.
   int neighbour_columns(int cx, int out[3]) const;

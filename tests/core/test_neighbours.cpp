@@ -130,6 +130,40 @@ TEST(CellGrid, LatticeNeighboursAcrossThePeriodicSeam) {
     }
 }
 
+// The strips follow the particles: a block of particles in the first quarter of a long domain
+// (as a dam break's column) is cut into strips of about equal counts, each at least one column,
+// where strips of equal width would leave three quarters of them empty; the strips cover the
+// columns in order; a periodic grid has a multiple of 3 of them; and index_sorted cuts the same.
+TEST(CellGrid, StripsHoldAboutEqualParticleCounts) {
+  for (bool periodic : {false, true}) {
+    Particles P = random_particles(20000, 1.0, 1.0, 21u, 0.0);
+    for (std::size_t i = 0; i < 500; ++i) P.add(1.0 + 3.0 * (i + 0.5) / 500.0, 0.01, 0, 0, 1000, 1, -1, Kind::Wall);
+    CellGrid g;
+    g.init(0.0, 0.0, 4.0, 1.0, 0.02, periodic);  // 200 columns, 50 of them holding the block
+    std::vector<std::uint32_t> order;
+    ASSERT_EQ(g.build(P, order), -1);
+    const int ns = g.strips();
+    ASSERT_GE(ns, CellGrid::kStripsTarget * 2 / 3) << (periodic ? "periodic" : "walled");
+    ASSERT_LE(ns, CellGrid::kStripsTarget);
+    if (periodic) {
+      EXPECT_EQ(ns % 3, 0);
+    }
+    EXPECT_EQ(g.strip_column.front(), 0);
+    EXPECT_EQ(g.strip_column.back(), g.ncx);
+    std::uint32_t most = 0;
+    for (int s = 0; s < ns; ++s) {
+      EXPECT_GT(g.strip_column[static_cast<std::size_t>(s) + 1], g.strip_column[static_cast<std::size_t>(s)]);
+      most = std::max(most, g.strip_end(s) - g.strip_begin(s));
+    }
+    EXPECT_EQ(g.strip_end(ns - 1), P.size());
+    // a column holds about 400 particles; no strip more than the mean share plus two columns
+    EXPECT_LT(most, P.size() / static_cast<std::uint32_t>(ns) + 800u) << (periodic ? "periodic" : "walled");
+    const std::vector<int> cut = g.strip_column;
+    ASSERT_TRUE(g.index_sorted(P.x, P.y));
+    EXPECT_EQ(g.strip_column, cut);
+  }
+}
+
 TEST(CellGrid, NamesAParticleOutsideTheDomainAndLeavesTheOrder) {
   Particles P = random_particles(50, 1.0, 1.0, 11u, 0.0);
   P.x[17] = 5.0;  // outside
