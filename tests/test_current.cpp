@@ -79,8 +79,11 @@ TEST(CurrentFlume, ReachesItsTargetMeanSpeed) {
 
 // The oil behind the boom reaches the sink and is taken out; the neighbour list is rebuilt for
 // the new count; the account keeps the removed oil as released and escaped, and its mass to 1e-12.
-TEST(CurrentFlume, SinkRemovesOilAndTheAccountKeepsIt) {
-  Simulation sim(tiny());
+// With either scheme: the Verlet scheme's one pass follows the removal as position Verlet's do.
+class SinkWithScheme : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SinkWithScheme, SinkRemovesOilAndTheAccountKeepsIt) {
+  Simulation sim(tiny({std::string("time.scheme=\"") + GetParam() + "\""}));
   OilTracker oil(sim);
   const Particles& P = sim.particles();
   const System& S = sim.system();
@@ -113,6 +116,8 @@ TEST(CurrentFlume, SinkRemovesOilAndTheAccountKeepsIt) {
   EXPECT_GE(a.escaped, sim.oil_removed_volume());
   EXPECT_NEAR(sim.oil_removed_volume(), sim.oil_removed_mass() / 850.0, 1e-15);
 }
+INSTANTIATE_TEST_SUITE_P(CurrentFlume, SinkWithScheme, ::testing::Values("position_verlet", "verlet"),
+                         [](const auto& info) { return std::string(info.param); });
 
 TEST(CurrentFlume, CaseKeysAreChecked) {
   EXPECT_NO_THROW(tiny({"current.speed_ramp=0.01", "current.speed_max=1.0"}));
@@ -122,8 +127,6 @@ TEST(CurrentFlume, CaseKeysAreChecked) {
   EXPECT_THROW(tiny({"absorber.x0=5.0"}), CaseError);                             // it would brake the current
   EXPECT_THROW(tiny({"wavemaker.amplitude=0"}), CaseError);                       // a periodic flume has no flap
   EXPECT_THROW(tiny({"domain.min=[0,0]", "domain.max=[6,1]"}), CaseError);        // it sets its own domain
-  EXPECT_THROW(tiny({"time.scheme=\"verlet\"", "physics.kernel_correction=false", "physics.smagorinsky_cs=0"}),
-               CaseError);  // the sink removes particles
 }
 
 // The flow straightener (current.straightener): the relaxation's weight is sin^2 over the zone,

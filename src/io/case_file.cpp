@@ -791,8 +791,6 @@ void check_current_flume(const Section& s, const Case& c) {
   if (c.absorber.enabled) s.fail_section("a current flume is periodic: it has no absorber (remove [absorber])");
   if (!c.domain_auto || c.periodic_x)
     s.fail_section("a current flume sets its own periodic domain (remove domain.min, domain.max and domain.periodic_x)");
-  if (c.scheme == Model::Scheme::Verlet)
-    s.fail_section("the oil sink removes particles, which time.scheme = \"verlet\" does not allow; use \"position_verlet\"");
 }
 
 /// [current] (a flume's): the current flume, its target speed, its controller and its oil sink.
