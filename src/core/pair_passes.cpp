@@ -56,7 +56,7 @@ struct ForceArgs {
   const T *vx, *vy, *m, *V, *rho, *inv_rho, *p, *ph, *mu, *mu_wall, *qxx, *qxy, *qyy, *tr, *rxx, *rxy, *ryy;
   const T *gvx, *gvy;        // solids: ghost velocity
   const T *cxx, *cxy, *cyy;  // the correction matrix L
-  double *ax, *ay, *fx, *fy;
+  double *axy, *fx, *fy;  // axy: the fluid's pair acceleration, (ax, ay) a particle
   double cp, p_i, ach, gvx_g, gvy_g;
   bool colagrossi, harmonic, difference, repulsion, av, no_slip, hydro_wall, extrapolated;
 };
@@ -491,6 +491,37 @@ HWY_INLINE void scatter_add_records(const Geo<D>& g, const std::uint32_t* idx, d
   });
 }
 
+// rec[2 idx[lane]] += vx[lane], rec[2 idx[lane] + 1] += vy[lane] for the listed lanes, in lane
+// order, zero outside the support: with double lanes of 128 bits or more, the two values of a lane
+// interleaved and added with one 128-bit read-modify-write (the same additions as two scalar ones).
+template <class D>
+HWY_INLINE void scatter_add_pairs(const Geo<D>& g, const std::uint32_t* idx, double* rec, VecT<D> vx, VecT<D> vy) {
+  const D d;
+#if HWY_TARGET != HWY_SCALAR
+  if constexpr (sizeof(hn::TFromD<D>) == 8 && hn::MaxLanes(D()) >= 2) {
+    const hn::Full128<double> d2;
+    const VecT<D> x = hn::IfThenElseZero(g.in, vx), y = hn::IfThenElseZero(g.in, vy);
+    // per 128-bit block k: lo holds lane 2k's pair, hi lane 2k + 1's
+    alignas(64) double lo[kMaxLanes], hi[kMaxLanes];
+    hn::Store(hn::InterleaveLower(d, x, y), d, lo);
+    hn::Store(hn::InterleaveUpper(d, x, y), d, hi);
+    const std::size_t m = HWY_MIN(g.m, hn::Lanes(d));
+    for (unsigned lane = 0; lane < m; ++lane) {
+      double* r = rec + 2 * static_cast<std::size_t>(idx[lane]);
+      const double* v = ((lane & 1u) ? hi : lo) + 2 * (lane >> 1);
+      hn::StoreU(hn::Add(hn::LoadU(d2, r), hn::Load(d2, v)), d2, r);
+    }
+    return;
+  }
+#endif
+  const VecT<D> vals[2] = {vx, vy};
+  for_each_listed_lane(g, vals, [&](unsigned lane, const auto& tmp) {
+    double* r = rec + 2 * static_cast<std::size_t>(idx[lane]);
+    r[0] += static_cast<double>(tmp[0][lane]);
+    r[1] += static_cast<double>(tmp[1][lane]);
+  });
+}
+
 // the sum of a vector's lanes, in double, in a fixed order
 template <class D>
 HWY_INLINE double sum(VecT<D> v) {
@@ -578,15 +609,20 @@ struct DensityV {
   const DensityArgs<T>& q;
   struct Acc {
     V vx, vy, m, Vol, rho, ph;
-    V drho, ws, mxx, mxy, myy, gxx, gxy, gyx, gyy;
+    V drho, ws, mxx, mxy, myy, sxx, sxy, syy;
   };
   Acc begin(std::uint32_t a) const {
     const D d;
     const V z = hn::Zero(d);
     return {hn::Set(d, q.vx[a]), hn::Set(d, q.vy[a]), hn::Set(d, q.m[a]), hn::Set(d, q.V[a]), hn::Set(d, q.rho[a]),
-            hn::Set(d, q.ph[a]), z, z, z, z, z, z, z, z, z};
+            hn::Set(d, q.ph[a]), z, z, z, z, z, z, z, z};
   }
-  // what every neighbour, fluid or solid, adds to a's correction matrix and velocity gradient
+  // (u_ab (x) grad W)'s symmetric off-diagonal, (u_x g_y + u_y g_x) / 2: the strain rate's
+  HWY_INLINE static V shear(V uabx, V uaby, const Geo<D>& g) {
+    return hn::Mul(C(D(), 0.5), hn::Add(hn::Mul(uabx, g.gy), hn::Mul(uaby, g.gx)));
+  }
+  // what every neighbour, fluid or solid, adds to a's correction matrix and strain rate (the
+  // symmetric part of the velocity gradient, all the Smagorinsky stress needs)
   HWY_INLINE void moments(Acc& A, V Vb, const Geo<D>& g, V uabx, V uaby) const {
     if constexpr (KGC) {
       A.mxx = hn::Sub(A.mxx, hn::Mul(hn::Mul(Vb, g.rx), g.gx));
@@ -594,10 +630,9 @@ struct DensityV {
       A.myy = hn::Sub(A.myy, hn::Mul(hn::Mul(Vb, g.ry), g.gy));
     }
     if constexpr (SPS) {
-      A.gxx = hn::Sub(A.gxx, hn::Mul(hn::Mul(Vb, uabx), g.gx));
-      A.gxy = hn::Sub(A.gxy, hn::Mul(hn::Mul(Vb, uabx), g.gy));
-      A.gyx = hn::Sub(A.gyx, hn::Mul(hn::Mul(Vb, uaby), g.gx));
-      A.gyy = hn::Sub(A.gyy, hn::Mul(hn::Mul(Vb, uaby), g.gy));
+      A.sxx = hn::Sub(A.sxx, hn::Mul(hn::Mul(Vb, uabx), g.gx));
+      A.sxy = hn::Sub(A.sxy, hn::Mul(Vb, shear(uabx, uaby, g)));
+      A.syy = hn::Sub(A.syy, hn::Mul(hn::Mul(Vb, uaby), g.gy));
     }
   }
   void fluid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
@@ -622,19 +657,18 @@ struct DensityV {
     moments(A, Vb, g, uabx, uaby);
     // b's moments: r_ba (x) grad_b W_ba and u_ba (x) grad_b W_ba are a's, two signs flipped
     if constexpr (KGC && SPS) {
-      const V vals[9] = {b_drho, b_ws, hn::Neg(hn::Mul(hn::Mul(A.Vol, g.rx), g.gx)),
+      const V vals[8] = {b_drho, b_ws, hn::Neg(hn::Mul(hn::Mul(A.Vol, g.rx), g.gx)),
                          hn::Neg(hn::Mul(hn::Mul(A.Vol, g.rx), g.gy)), hn::Neg(hn::Mul(hn::Mul(A.Vol, g.ry), g.gy)),
-                         hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gx)), hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gy)),
-                         hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gx)), hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gy))};
+                         hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gx)), hn::Neg(hn::Mul(A.Vol, shear(uabx, uaby, g))),
+                         hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gy))};
       scatter_add_records(g, idx, q.acc, vals);
     } else if constexpr (KGC) {
       const V vals[5] = {b_drho, b_ws, hn::Neg(hn::Mul(hn::Mul(A.Vol, g.rx), g.gx)),
                          hn::Neg(hn::Mul(hn::Mul(A.Vol, g.rx), g.gy)), hn::Neg(hn::Mul(hn::Mul(A.Vol, g.ry), g.gy))};
       scatter_add_records(g, idx, q.acc, vals);
     } else if constexpr (SPS) {
-      const V vals[6] = {b_drho, b_ws, hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gx)),
-                         hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gy)), hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gx)),
-                         hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gy))};
+      const V vals[5] = {b_drho, b_ws, hn::Neg(hn::Mul(hn::Mul(A.Vol, uabx), g.gx)),
+                         hn::Neg(hn::Mul(A.Vol, shear(uabx, uaby, g))), hn::Neg(hn::Mul(hn::Mul(A.Vol, uaby), g.gy))};
       scatter_add_records(g, idx, q.acc, vals);
     } else {
       const V vals[2] = {b_drho, b_ws};
@@ -651,15 +685,14 @@ struct DensityV {
     if (q.ws_on) A.ws = hn::Add(A.ws, hn::Mul(g.w, Vw));
     moments(A, Vw, g, uabx, uaby);
   }
-  static constexpr std::size_t K = 2 + (KGC ? 3 : 0) + (SPS ? 4 : 0);
+  static constexpr std::size_t K = 2 + (KGC ? 3 : 0) + (SPS ? 3 : 0);
   void end(std::uint32_t a, const Acc& A) const {
     double* r = q.acc + static_cast<std::size_t>(a) * K;
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-    if constexpr (K == 9 && has_records<D>()) {
-      // the first 8 sums at once (AVX-512)
-      const V v[8] = {A.drho, A.ws, A.mxx, A.mxy, A.myy, A.gxx, A.gxy, A.gyx};
+    if constexpr (K == 8 && has_records<D>()) {
+      // the 8 sums at once (AVX-512)
+      const V v[8] = {A.drho, A.ws, A.mxx, A.mxy, A.myy, A.sxx, A.sxy, A.syy};
       add_lane_sums8<D>(r, v);
-      r[8] += sum<D>(A.gyy);
       return;
     }
 #endif
@@ -672,10 +705,9 @@ struct DensityV {
       r[j++] += sum<D>(A.myy);
     }
     if constexpr (SPS) {
-      r[j++] += sum<D>(A.gxx);
-      r[j++] += sum<D>(A.gxy);
-      r[j++] += sum<D>(A.gyx);
-      r[j++] += sum<D>(A.gyy);
+      r[j++] += sum<D>(A.sxx);
+      r[j++] += sum<D>(A.sxy);
+      r[j++] += sum<D>(A.syy);
     }
   }
 };
@@ -760,9 +792,7 @@ struct ForceV {
       bx = hn::Add(bx, hn::Mul(hn::Mul(A.m, pi), g.gx)), by = hn::Add(by, hn::Mul(hn::Mul(A.m, pi), g.gy));
     }
     A.ax = hn::Add(A.ax, ax), A.ay = hn::Add(A.ay, ay);
-    double* const arr[2] = {q.ax, q.ay};
-    const V vals[2] = {bx, by};
-    scatter_add(g, idx, arr, vals);
+    scatter_add_pairs(g, idx, q.axy, bx, by);
   }
   // (20) on a, its reaction (21) on the wall or body particle
   void solid(Acc& A, const Geo<D>& g, const std::uint32_t* idx) const {
@@ -790,8 +820,8 @@ struct ForceV {
     scatter_add(g, idx, arr, vals);
   }
   void end(std::uint32_t a, const Acc& A) const {
-    q.ax[a] += sum<D>(A.ax);
-    q.ay[a] += sum<D>(A.ay);
+    q.axy[2 * static_cast<std::size_t>(a)] += sum<D>(A.ax);
+    q.axy[2 * static_cast<std::size_t>(a) + 1] += sum<D>(A.ay);
   }
 };
 
@@ -1072,7 +1102,7 @@ detail::ForceArgs<T> force_args(System& S, const detail::DensityArgs<T>* reuse =
   }
   if (sps) q.rxx = in.of(Q.rxx, kRxx), q.rxy = in.of(Q.rxy, kRxy), q.ryy = in.of(Q.ryy, kRyy);
   q.gvx = in.of(P.gvx, kGvx), q.gvy = in.of(P.gvy, kGvy);
-  q.ax = P.ax.data(), q.ay = P.ay.data(), q.fx = P.fx.data(), q.fy = P.fy.data();
+  q.axy = Q.axy.data(), q.fx = P.fx.data(), q.fy = P.fy.data();
   q.cp = m.interface_cp;
   q.ach = m.artificial_viscosity * S.c0 * S.K.h;
   q.gvx_g = m.gravity[0], q.gvy_g = m.gravity[1];

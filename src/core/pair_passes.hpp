@@ -29,20 +29,22 @@ class System;
 /// What each pass needs besides the system: the flags of the model.
 struct DensityFlags {
   bool correction = false;  // the correction matrix's moments (kernel_correction)
-  bool gradient = false;    // the velocity gradient (Smagorinsky)
+  bool gradient = false;    // the strain rate (Smagorinsky)
   bool kernel_sum = false;  // sum W V (free-surface rule)
   bool diffusion = false;   // delta-SPH
 };
 
 /// The sums of pass 1 a particle: drho/dt and the kernel sum, then, as the flags ask, the
-/// moments M (xx, xy, yy) and the velocity gradient (du/dx, du/dy, dv/dx, dv/dy).
-inline std::size_t density_record_size(const DensityFlags& f) { return 2 + (f.correction ? 3 : 0) + (f.gradient ? 4 : 0); }
+/// moments M (xx, xy, yy) and the strain rate, the velocity gradient's symmetric part (du/dx,
+/// (du/dy + dv/dx)/2, dv/dy): 8 with both, one AVX-512 vector.
+inline std::size_t density_record_size(const DensityFlags& f) { return 2 + (f.correction ? 3 : 0) + (f.gradient ? 3 : 0); }
 
 /// Pass 1 into the records scratch.acc (density_record_size(f) sums a particle, zero before).
 /// Returns the pairs within the support.
 long density_pass(System& S, const DensityFlags& f);
-/// Pass 2 into P.ax, P.ay (pair forces only; no gravity) and P.fx, P.fy (the reaction on solids);
-/// those arrays must be zero, and the scratch factors (vol, Q, tr, R/rho, mu) up to date.
+/// Pass 2 into scratch.axy ((ax, ay) a particle: the pair forces only, no gravity) and P.fx, P.fy
+/// (the reaction on solids); those arrays must be zero, and the scratch factors (vol, Q, tr, R/rho,
+/// mu) up to date.
 void force_pass(System& S);
 /// The Verlet scheme's pass: pass 1 (into scratch.acc) and pass 2 at once, the forces with the
 /// correction matrix and Reynolds stress of the previous pass.

@@ -119,6 +119,8 @@ void prepare_forces(System& S) {
   for (auto* v : {&Q.qxy, &Q.qyy, &Q.tr}) v->resize(kgc ? n : 0);
   for (auto* v : {&Q.rxx, &Q.rxy, &Q.ryy}) v->resize(sps ? n : 0);
   P.ax.resize(n), P.ay.resize(n), P.fx.resize(n), P.fy.resize(n);
+  Q.axy.resize(2 * n);
+  double* axy = Q.axy.data();
   const double* MU = S.mu.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -145,22 +147,23 @@ void prepare_forces(System& S) {
       Q.rxy[i] = fluid ? P.rxy[i] * inv : 0.0;
       Q.ryy[i] = fluid ? P.ryy[i] * inv : 0.0;
     }
-    P.ax[i] = P.ay[i] = P.fx[i] = P.fy[i] = 0;
+    axy[2 * i] = axy[2 * i + 1] = P.fx[i] = P.fy[i] = 0;
   }
 }
 
-// After pass 2: gravity and the body force on the fluid.
+// After pass 2: the pass's pair accelerations, with gravity and the body force on the fluid.
 void add_gravity(System& S) {
   const Model& m = S.model();
   Particles& P = S.P;
   const std::size_t n = P.size();
   const double gx = m.gravity[0] + m.body_force[0], gy = m.gravity[1] + m.body_force[1];
+  const double* axy = S.scratch.axy.data();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
-    if (P.kind[i] == kFluid) {
-      P.ax[i] += gx;
-      P.ay[i] += gy;
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool fluid = P.kind[i] == kFluid;
+    P.ax[i] = axy[2 * i] + (fluid ? gx : 0.0);
+    P.ay[i] = axy[2 * i + 1] + (fluid ? gy : 0.0);
+  }
 }
 
 // After pass 1, from the pass's sums: drho/dt, the kernel sum with the particle's own term, the
@@ -174,14 +177,14 @@ void finish_density(System& S, const DensityFlags& f) {
   const double* V = Q.vol.data();
   const double* acc = Q.acc.data();
   P.drho.resize(n), P.wsum.resize(n);
-  if (f.gradient) Q.gxx.resize(n), Q.gxy.resize(n), Q.gyx.resize(n), Q.gyy.resize(n);
+  if (f.gradient) Q.sxx.resize(n), Q.sxy.resize(n), Q.syy.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     const double* r = acc + a * k;
     if (P.kind[a] != kFluid) {
       P.drho[a] = 0;
       P.wsum[a] = 1.0;
-      if (f.gradient) Q.gxx[a] = Q.gxy[a] = Q.gyx[a] = Q.gyy[a] = 0;
+      if (f.gradient) Q.sxx[a] = Q.sxy[a] = Q.syy[a] = 0;
       continue;
     }
     P.drho[a] = r[0];
@@ -194,7 +197,7 @@ void finish_density(System& S, const DensityFlags& f) {
       P.cxy[a] = L.xy;
       P.cyy[a] = L.yy;
     }
-    if (f.gradient) Q.gxx[a] = r[j], Q.gxy[a] = r[j + 1], Q.gyx[a] = r[j + 2], Q.gyy[a] = r[j + 3];
+    if (f.gradient) Q.sxx[a] = r[j], Q.sxy[a] = r[j + 1], Q.syy[a] = r[j + 2];
   }
 }
 
@@ -334,11 +337,11 @@ void update_turbulence(System& S) {
   const std::size_t n = P.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (P.kind[i] != kFluid || i >= Q.gxx.size()) {
+    if (P.kind[i] != kFluid || i >= Q.sxx.size()) {
       P.rxx[i] = P.rxy[i] = P.ryy[i] = P.nut[i] = 0;
       continue;
     }
-    const auto s = terms::smagorinsky(l, ci, Q.gxx[i], Q.gxy[i], Q.gyx[i], Q.gyy[i]);
+    const auto s = terms::smagorinsky(l, ci, Q.sxx[i], Q.sxy[i], Q.syy[i]);
     P.rxx[i] = s.rxx;
     P.rxy[i] = s.rxy;
     P.ryy[i] = s.ryy;

@@ -16,7 +16,7 @@ void update_neighbours(System& S, double hdt);
 /// Equation of state (17) for every fluid particle; 0 for solids.
 void update_pressure(System& S);
 /// Pass 1 at the current state: drho/dt (12), kernel sums (19), the correction matrix and the
-/// velocity gradient.
+/// strain rate.
 void density_rates(System& S);
 /// Pressure and ghost velocity carried by wall and body particles.
 void wall_pressures(System& S);
@@ -30,7 +30,7 @@ void fused_rates(System& S);
 void shepard_filter(System& S);
 /// Free-surface rule (19): rho = rho0 where the kernel sum is below beta.
 void free_surface_rule(System& S);
-/// Smagorinsky eddy viscosity and Reynolds stress (7)-(9) from the velocity gradient of pass 1.
+/// Smagorinsky eddy viscosity and Reynolds stress (7)-(9) from the strain rate of pass 1.
 void update_turbulence(System& S);
 /// Sum the reactions of each body's particles into its force and torque (22).
 void sum_body_loads(System& S);

@@ -74,11 +74,11 @@ std::size_t System::fluid_count() const {
 std::size_t System::bytes() const {
   const Scratch& s = scratch;
   return P.bytes() + grid.cell_start.capacity() * 4 + grid.cell_of.capacity() * 4 + s.order.capacity() * 4 +
-         (s.gxx.capacity() + s.gxy.capacity() + s.gyx.capacity() + s.gyy.capacity()) * 8 + nlist.bytes() +
+         (s.sxx.capacity() + s.sxy.capacity() + s.syy.capacity()) * 8 + nlist.bytes() +
          (s.vol.capacity() + s.phase.capacity() + s.qxx.capacity() + s.qxy.capacity() + s.qyy.capacity() +
           s.tr.capacity() + s.inv_rho.capacity() + s.mu.capacity() + s.mu_wall.capacity() + s.rxx.capacity() +
           s.rxy.capacity() + s.ryy.capacity() + s.grx.capacity() + s.gry.capacity() + s.wnum.capacity() +
-          s.wden.capacity() + s.wux.capacity() + s.wuy.capacity() + s.acc.capacity()) * 8 +
+          s.wden.capacity() + s.wux.capacity() + s.wuy.capacity() + s.acc.capacity() + s.axy.capacity()) * 8 +
          [&] {
            std::size_t b = 0;
            for (const auto& v : s.single) b += v.capacity() * 4;

@@ -32,11 +32,12 @@ struct Scratch {
   std::vector<double> mu, mu_wall;    // the phase's dynamic viscosity; with the eddy viscosity, at walls
   std::vector<double> rxx, rxy, ryy;  // the Reynolds stress over rho, R / rho
   std::vector<double> grx, gry;       // at a solid particle: gravity minus its acceleration
-  // velocity gradient per particle (for Smagorinsky): du/dx, du/dy, dv/dx, dv/dy
-  std::vector<double> gxx, gxy, gyx, gyy;
+  // strain rate per particle (for Smagorinsky): du/dx, (du/dy + dv/dx)/2, dv/dy
+  std::vector<double> sxx, sxy, syy;
   std::vector<std::uint32_t> order;   // the cell sort's permutation
   std::vector<double> wnum, wden, wux, wuy;  // sums over neighbours (wall pass, Shepard filter)
   std::vector<double> acc;                   // the density pass's sums, a record a particle
+  std::vector<double> axy;                   // the force pass's pair accelerations, (ax, ay) a particle
   // the pair passes' neighbour records (pair_passes.cpp): 8 doubles a particle, 64-byte aligned
   // within the vector
   std::vector<double> rec0, rec1;

@@ -44,13 +44,13 @@ inline V2<double> porous_drag(double nu, double n_w, double Kp, double Cf, doubl
   return {-k * ux, -k * uy};
 }
 
-/// Smagorinsky eddy viscosity (9) and Reynolds stress (7) with Yoshizawa's k, from the
-/// velocity gradient (dudx, dudy, dvdx, dvdy). l = C_s dx.
+/// Smagorinsky eddy viscosity (9) and Reynolds stress (7) with Yoshizawa's k, from the strain
+/// rate S, the velocity gradient's symmetric part (sxx = du/dx, sxy = (du/dy + dv/dx)/2,
+/// syy = dv/dy). l = C_s dx.
 struct Stress {
   double rxx, rxy, ryy, nut;
 };
-inline Stress smagorinsky(double l, double ci, double dudx, double dudy, double dvdx, double dvdy) {
-  const double sxx = dudx, syy = dvdy, sxy = 0.5 * (dudy + dvdx);
+inline Stress smagorinsky(double l, double ci, double sxx, double sxy, double syy) {
   const double ss2 = 2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy);  // 2 S_ij S_ij
   const double nut = l * l * std::sqrt(ss2);
   const double k = ci * l * l * ss2;

@@ -40,7 +40,7 @@ TEST(Passes, ContinuityGivesNoDivergenceOfAUniformFlow) {
 }
 
 TEST(Passes, DivergenceAndGradientOfALinearFlow) {
-  // u = (alpha x, beta x): div u = alpha, du/dx = alpha, dv/dx = beta. The discrete sums are M
+  // u = (alpha x, beta x): div u = alpha, du/dx = alpha, dv/dx = beta, the strain's xy beta/2. The discrete sums are M
   // times the true gradient (M the kernel's moment matrix, from the same pass), and with the
   // correction L = M^-1 they are exact.
   const double dx = 0.01, alpha = 0.7, beta = -0.4;
@@ -58,11 +58,10 @@ TEST(Passes, DivergenceAndGradientOfALinearFlow) {
     EXPECT_NEAR(mxx, 1.0, 0.05) << "the kernel's moment is near one";
     // d rho/dt = -rho div u, with the kernel's moment
     EXPECT_NEAR(S->P.drho[i], -S->P.rho[i] * alpha * mxx, 1e-9 * S->P.rho[i] * alpha);
-    // the velocity gradient, corrected, is exact
-    EXPECT_NEAR(S->P.cxx[i] * S->scratch.gxx[i], alpha, 1e-9 * alpha);
-    EXPECT_NEAR(S->P.cxx[i] * S->scratch.gyx[i], beta, 1e-9 * std::abs(beta));
-    EXPECT_NEAR(S->scratch.gxy[i], 0.0, 1e-9);
-    EXPECT_NEAR(S->scratch.gyy[i], 0.0, 1e-9);
+    // the strain rate (du/dx, (du/dy + dv/dx)/2, dv/dy), corrected, is exact
+    EXPECT_NEAR(S->P.cxx[i] * S->scratch.sxx[i], alpha, 1e-9 * alpha);
+    EXPECT_NEAR(S->P.cxx[i] * S->scratch.sxy[i], beta / 2, 1e-9 * std::abs(beta));
+    EXPECT_NEAR(S->scratch.syy[i], 0.0, 1e-9);
   }
   EXPECT_GT(n, 300);
 }

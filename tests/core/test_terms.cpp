@@ -166,7 +166,7 @@ TEST(Terms, EquationOfStateAndPorousDrag) {
 TEST(Terms, SmagorinskyStress) {
   // simple shear du/dy = g: S_xy = g/2, 2 S:S = g^2, nu_t = l^2 |g|
   const double l = 0.12 * 0.047, g = 3.0;
-  const auto s = smagorinsky(l, 0.0066, 0, g, 0, 0);
+  const auto s = smagorinsky(l, 0.0066, 0, g / 2, 0);
   EXPECT_NEAR(s.nut, l * l * g, 1e-15);
   EXPECT_NEAR(s.rxy, -2 * s.nut * g / 2, 1e-15);
   EXPECT_NEAR(s.rxx, 2.0 / 3.0 * 0.0066 * l * l * g * g, 1e-15);
