@@ -10,3 +10,7 @@ add_test(NAME DocNamesSelfTest
          COMMAND ${BOOMSPH_DOCS_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/check_doc_names.py
                  --self-test $<TARGET_FILE:boomsph> --root ${CMAKE_SOURCE_DIR})
 set_tests_properties(DocNames DocNamesSelfTest PROPERTIES LABELS docs TIMEOUT 120)
+# scripts/campaign.py (issue 29's campaign tables) on designed results: tests/test_campaign.py.
+add_test(NAME CampaignTable
+         COMMAND ${BOOMSPH_DOCS_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_campaign.py ${CMAKE_SOURCE_DIR}/scripts)
+set_tests_properties(CampaignTable PROPERTIES LABELS docs TIMEOUT 60)
