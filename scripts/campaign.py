@@ -14,8 +14,10 @@ model's runs, and a spacing already collected with other --set overrides.
 
 `table` prints one Markdown table for the campaign: a row a run, the paper's outcome, and at each
 spacing the verdict (failure.rule of the run, the loss rate by default), the first-loss time, the
-modes and the mean net loss rate over the tow after the initial transient (oil_lost_volume from
-transient_end to the end of the run, over that time; m²/s per metre), then whether the finest
+modes and the mean net loss rate (the oil_lost_volume of the timeseries from the start of first
+loss, first_loss_time less one failure.window, to the end of the run, over that time; for a run
+that never reached first loss, from the end of the initial transient; m²/s per metre), then
+whether the finest
 spacing agrees with the paper and whether the verdict is settled. A verdict is settled when the
 two finest spacings agree on it and their mean loss rates lie within 20% of each other, or both
 lie below failure.first_loss_rate.
@@ -76,11 +78,13 @@ def collect(src, dest):
 
 
 def mean_loss_rate(run_dir, summary):
-    """oil_lost_volume from transient_end to the last row, over that time (None without rows)."""
+    """The oil lost from the start of first loss (first_loss_time less one failure_window) to the
+    last row, over that time; for a run without first loss, from transient_end. None without rows."""
     path = os.path.join(run_dir, "timeseries.csv")
     if not os.path.exists(path):
         return None
-    t0 = summary.get("transient_end") or 0.0
+    first = summary.get("first_loss_time")
+    t0 = first - (summary.get("failure_window") or 0.0) if first is not None else summary.get("transient_end") or 0.0
     rows = []
     with open(path) as f:
         for row in csv.DictReader(f):
@@ -176,8 +180,8 @@ def table(camp):
         else:
             st = "— (one spacing)"
         print(f"| {name} | {paper_text} | " + " | ".join(words) + f" | {agree} | {st} |")
-    print("\nEach cell: the verdict, the first-loss time, the modes and the mean net loss rate after the"
-          " transient (m²/s per metre).")
+    print("\nEach cell: the verdict, the first-loss time, the modes and the mean net loss rate from first loss"
+          " (from the end of the transient where there was none) to the end of the run (m²/s per metre).")
 
 
 if __name__ == "__main__":

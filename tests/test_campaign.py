@@ -23,7 +23,7 @@ def paper_folder(root, dx, runs, model="paper"):
         d = os.path.join(root, name)
         os.makedirs(d)
         s = {"dx": dx, "verdict": verdict, "failed": verdict == "failed", "failure_mode": ["drainage"] if verdict == "failed" else [],
-             "first_loss_time": 5.0 if verdict == "failed" else None, "transient_end": 2.0, "first_loss_rate": 0.002}
+             "first_loss_time": 5.0 if verdict == "failed" else None, "transient_end": 2.0, "failure_window": 1.0, "first_loss_rate": 0.002}
         json.dump(s, open(os.path.join(d, "summary.json"), "w"))
         with open(os.path.join(d, "timeseries.csv"), "w") as f:
             f.write("t,oil_lost_volume\n")
