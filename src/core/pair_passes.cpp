@@ -496,9 +496,9 @@ HWY_INLINE void scatter_add_records(const Geo<D>& g, const std::uint32_t* idx, d
 // interleaved and added with one 128-bit read-modify-write (the same additions as two scalar ones).
 template <class D>
 HWY_INLINE void scatter_add_pairs(const Geo<D>& g, const std::uint32_t* idx, double* rec, VecT<D> vx, VecT<D> vy) {
-  const D d;
 #if HWY_TARGET != HWY_SCALAR
   if constexpr (sizeof(hn::TFromD<D>) == 8 && hn::MaxLanes(D()) >= 2) {
+    const D d;
     const hn::Full128<double> d2;
     const VecT<D> x = hn::IfThenElseZero(g.in, vx), y = hn::IfThenElseZero(g.in, vy);
     // per 128-bit block k: lo holds lane 2k's pair, hi lane 2k + 1's
