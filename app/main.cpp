@@ -16,6 +16,7 @@
 #include "io/json_file.hpp"
 #include "io/output.hpp"
 #include "io/probe.hpp"
+#include "post/render.hpp"
 #include "run.hpp"
 #include "flume/simulation.hpp"
 #include "tools.hpp"
@@ -77,6 +78,16 @@ std::vector<std::pair<double, double>> parse_points(const std::string& s) {
   return out;
 }
 
+// The case a run folder was run with: its case.toml and run.json's overrides.
+Case case_of_run(const std::string& dir) {
+  if (!fs::exists(dir + "/case.toml"))
+    throw IoError(fmt::format("{}/case.toml: not found ({} is not a run folder)", dir, dir));
+  std::vector<std::string> sets;
+  if (const auto j = read_json_file(dir + "/run.json"); j && j->is_object())
+    sets = j->value("overrides", std::vector<std::string>{});
+  return load_case(dir + "/case.toml", sets);
+}
+
 int cmd_measure(const std::string& dir, const std::string& points, const std::string& fields, const std::string& out) {
   return guarded([&]() -> int {
   try {
@@ -94,13 +105,7 @@ int cmd_measure(const std::string& dir, const std::string& points, const std::st
         throw CaseError(fmt::format("--fields: unknown field '{}' (p, rho, vel)", f));
     const std::string pvd = dir + "/snapshots.pvd";
     if (!fs::exists(pvd)) throw IoError(fmt::format("{}: not found ({} holds no snapshots)", pvd, dir));
-    // the smoothing length and kernel of the run
-    std::vector<std::string> sets;
-    {
-      if (const auto j = read_json_file(dir + "/run.json"); j && j->is_object())
-        sets = j->value("overrides", std::vector<std::string>{});
-    }
-    const Case c = load_case(dir + "/case.toml", sets);
+    const Case c = case_of_run(dir);  // the smoothing length and kernel of the run
     const Kernel K(c.kernel, c.h());
     std::string csv = "t,x,y";
     for (const auto& f : names) {
@@ -142,6 +147,40 @@ int cmd_measure(const std::string& dir, const std::string& points, const std::st
     fmt::print(stderr, "boomsph: file error: {}: a snapshot lacks a field (kind, mass, rho, p, vel)\n", dir);
     return 4;
   }
+  });
+}
+
+int cmd_picture(const std::string& dir, double time, bool zoom, const std::string& view_text, int width,
+                const std::string& out) {
+  return guarded([&]() -> int {
+    const Case c = case_of_run(dir);
+    std::vector<double> view;
+    if (!view_text.empty()) {
+      std::stringstream ss(view_text);
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        std::size_t used = 0;
+        double v = 0;
+        try {
+          v = std::stod(item, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(v))
+          throw CaseError(fmt::format("--view: '{}' is not a number (give xmin,xmax,ymin,ymax in metres)", item));
+        view.push_back(v);
+      }
+      if (view.size() != 4 || !(view[0] < view[1]) || !(view[2] < view[3]))
+        throw CaseError(fmt::format("--view '{}': give xmin,xmax,ymin,ymax in metres, xmin < xmax and ymin < ymax",
+                                    view_text));
+    } else if (zoom) {
+      if (c.zoom.size() != 4)
+        throw CaseError(fmt::format("--zoom: {}/case.toml sets no output.zoom (give --view xmin,xmax,ymin,ymax)", dir));
+      view = c.zoom;
+    }
+    const double t = render_snapshot_png(c, dir, time, view, width, out);
+    fmt::print("boomsph picture: {} at t = {:.6g} s -> {}\n", dir, t, out);
+    return 0;
   });
 }
 
@@ -204,6 +243,21 @@ int main(int argc, char** argv) {
   mea->add_option("--fields", mea_fields, "Fields: p, rho, vel (comma-separated)");
   mea->add_option("--output,-o", mea_out, "CSV file (default: standard output)");
 
+  // picture
+  auto* pic = app.add_subcommand("picture", "Draw a run's state at a time from its snapshots (PNG), after the run");
+  std::string pic_dir, pic_view, pic_out;
+  double pic_time = 0;
+  bool pic_zoom = false;
+  int pic_width = 1600;
+  pic->add_option("dir", pic_dir, "Run folder")->required();
+  pic->add_option("--time,-t", pic_time, "Simulated time (s): the first snapshot at or after it is drawn")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  pic->add_flag("--zoom", pic_zoom, "Draw the case's output.zoom window instead of the whole flume");
+  pic->add_option("--view", pic_view, "Draw this window instead: xmin,xmax,ymin,ymax in metres (e.g. 2,14,1.2,3.2)");
+  pic->add_option("--width", pic_width, "Picture width, pixels (default 1600)")->check(CLI::Range(200, 4000));
+  pic->add_option("--out,-o", pic_out, "PNG file")->required();
+
   add_tool_subcommands(app, threads);
 
   try {
@@ -220,5 +274,6 @@ int main(int argc, char** argv) {
   if (*res) return resume_run(res_dir, threads, !no_progress, res_stop, res_end);
   if (*chk) return cmd_check(chk_case, chk_sets);
   if (*mea) return cmd_measure(mea_dir, mea_points, mea_fields, mea_out);
+  if (*pic) return cmd_picture(pic_dir, pic_time, pic_zoom, pic_view, pic_width, pic_out);
   return run_tool_subcommands(app, threads);
 }

@@ -450,3 +450,49 @@ TEST(RenderRun, ResumedRunDoesNotDrawAgain) {
   EXPECT_EQ(st1.st_ino, st2.st_ino) << "the picture was drawn again after the resume";
   EXPECT_TRUE(fs::exists(out + "/report.html"));
 }
+
+// `boomsph picture`: a run's state drawn after the run from its snapshots, at the first snapshot at
+// or after the time asked, and clear refusals (exit 2 or 4) for a time past the last snapshot, a
+// zoom the case does not set, a window that is not one, a folder that holds no run.
+TEST(RenderRun, PictureCommandDrawsASnapshotAfterTheRun) {
+  TempDir td("picture");
+  const std::string cs = td.path + "/tiny.toml";
+  std::ofstream(cs) << kTinyFlume;
+  const std::string out = td.path + "/out";
+  const std::string env = "PATH=/nonexistent-boomsph BOOMSPH_PLOT_SCRIPT=/nonexistent-boomsph/plot.py";
+  ASSERT_EQ(sh(fmt::format("{} '{}' run '{}' --out '{}' --no-progress --threads 1 --set output.animation=false "
+                           "--set output.zoom=[] --set time.end=0.04 > '{}/log' 2>&1",
+                           env, BOOMSPH_EXE, cs, out, td.path)),
+            0)
+      << slurp(td.path + "/log");
+  const std::string png = td.path + "/at.png";
+  // outputs every 0.02 s: --time 0.03 draws the snapshot at t = 0.04
+  ASSERT_EQ(sh(fmt::format("'{}' picture '{}' --time 0.03 --width 400 -o '{}' > '{}/plog' 2>&1", BOOMSPH_EXE, out, png,
+                           td.path)),
+            0)
+      << slurp(td.path + "/plog");
+  EXPECT_NE(slurp(td.path + "/plog").find("t = 0.04 s"), std::string::npos) << slurp(td.path + "/plog");
+  const Image im = load_png(png);
+  EXPECT_EQ(im.w, 400);
+  EXPECT_GT(im.counts.count(key(phase_colour({"water", "light oil", "heavy oil"}, 0))), 0u);
+  EXPECT_GT(im.counts.count(key(body_colour())), 0u);
+  // a window: only its part of the flume, the same width
+  const std::string zpng = td.path + "/view.png";
+  ASSERT_EQ(sh(fmt::format("'{}' picture '{}' --time 0 --view 0,0.1,0,0.1 --width 300 -o '{}' > '{}/plog' 2>&1",
+                           BOOMSPH_EXE, out, zpng, td.path)),
+            0)
+      << slurp(td.path + "/plog");
+  EXPECT_EQ(load_png(zpng).w, 300);
+  auto refused = [&](const std::string& args, int rc, const std::string& words) {
+    const int got = sh(fmt::format("'{}' picture {} -o '{}/no.png' > '{}/elog' 2>&1", BOOMSPH_EXE, args, td.path, td.path));
+    const std::string log = slurp(td.path + "/elog");
+    EXPECT_EQ(got, rc) << args << ": " << log;
+    EXPECT_NE(log.find(words), std::string::npos) << args << ": " << log;
+    EXPECT_FALSE(fs::exists(td.path + "/no.png")) << args;
+  };
+  refused(fmt::format("'{}' --time 5", out), 2, "the last is at t = 0.04 s");
+  refused(fmt::format("'{}' --time 0 --zoom", out), 2, "sets no output.zoom");
+  refused(fmt::format("'{}' --time 0 --view 1,0,0,1", out), 2, "xmin < xmax");
+  refused(fmt::format("'{}' --time 0 --view 0,1,a,1", out), 2, "'a' is not a number");
+  refused(fmt::format("'{}' --time 0", td.path), 4, "is not a run folder");
+}

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/errors.hpp"
 #include "flume/simulation.hpp"
 #include "io/case_file.hpp"
 #include "io/output.hpp"
@@ -49,6 +50,7 @@ struct FrameData {
     PictureInput in;
     in.x = &x, in.y = &y, in.vx = &vx, in.vy = &vy, in.phase = &phase, in.kind = &kind;
     for (const auto& ph : c.phases) in.phase_names.push_back(ph.name);
+    in.carrier = c.carrier_phase();
     in.dx = c.dx;
     in.h = c.h();
     in.time = time;
@@ -173,4 +175,30 @@ void make_animation(const std::string& dir, const Simulation& sim,
 }
 
 }  // namespace detail
+
+double render_snapshot_png(const Case& c, const std::string& run_dir, double time, const std::vector<double>& view,
+                           int width, const std::string& path) {
+  const std::string pvd = run_dir + "/snapshots.pvd";
+  if (!fs::exists(pvd)) throw IoError(fmt::format("{}: not found ({} holds no snapshots)", pvd, run_dir));
+  const auto snaps = read_pvd(pvd);
+  if (snaps.empty()) throw IoError(fmt::format("{}: lists no snapshot", pvd));
+  // the first snapshot at or after `time` (a thousandth of an output interval's slack)
+  const double eps = 1e-6 * std::max(1.0, std::abs(time));
+  auto it = std::find_if(snaps.begin(), snaps.end(), [&](const auto& s) { return s.first >= time - eps; });
+  if (it == snaps.end())
+    throw CaseError(fmt::format("--time {}: {} holds no snapshot at or after it (the last is at t = {:.6g} s)", time,
+                                run_dir, snaps.back().first));
+  const FrameData f(read_vtu(run_dir + "/" + it->second));
+  PictureOptions o = detail::base_options(c);
+  o.width = width;
+  if (view.size() == 4) {
+    o.view_auto = false;
+    o.xmin = view[0], o.xmax = view[1], o.ymin = view[2], o.ymax = view[3];
+    o.arrow_columns = 36;
+  }
+  PictureInput in = f.input(c);
+  render_png(in, o, path);
+  return f.time;
+}
+
 }  // namespace boomsph

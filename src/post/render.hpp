@@ -10,6 +10,7 @@
 namespace boomsph {
 
 class Simulation;
+struct Case;
 
 /// What to draw: particle arrays (not owned) and how.
 struct PictureInput {
@@ -84,6 +85,14 @@ std::array<double, 4> auto_view(const PictureInput& in);
 /// coordinates, e.g. the stretch of the flume the boom travels and the water surface).
 /// Empty if no zoom is set.
 std::vector<double> zoom_view(const Simulation& sim);
+
+/// Draw a run's state from its snapshots after the run (`boomsph picture`): the first snapshot
+/// of RUN_DIR/snapshots.pvd at or after `time` (s), with the case `c` of the run (phases,
+/// spacing), `width` pixels wide, into `path` (atomically). `view`: [xmin, xmax, ymin, ymax] in
+/// metres, or empty for the whole flume. Returns the snapshot's time. Throws IoError (no
+/// snapshots, an unreadable one) or CaseError (no snapshot at or after `time`).
+double render_snapshot_png(const Case& c, const std::string& run_dir, double time, const std::vector<double>& view,
+                           int width, const std::string& path);
 
 /// One picture that a run drew, as listed in DIR/pictures/index.json.
 struct PictureRecord {
