@@ -151,8 +151,9 @@ void prepare_forces(System& S) {
   }
 }
 
-// After pass 2: the pass's pair accelerations, with gravity and the body force on the fluid.
-void add_gravity(System& S) {
+// After pass 2: P.ax, P.ay from the pass's summed pair accelerations (scratch.axy), with gravity and
+// the body force added on the fluid.
+void finish_forces(System& S) {
   const Model& m = S.model();
   Particles& P = S.P;
   const std::size_t n = P.size();
@@ -168,7 +169,7 @@ void add_gravity(System& S) {
 
 // After pass 1, from the pass's sums: drho/dt, the kernel sum with the particle's own term, the
 // correction matrix from its moments (the identity for a solid or an ill-conditioned
-// neighbourhood) into P.cxx, cxy, cyy, and the velocity gradient into the scratch.
+// neighbourhood) into P.cxx, cxy, cyy, and the strain rate (S_xx, S_xy, S_yy) into the scratch.
 void finish_density(System& S, const DensityFlags& f) {
   Particles& P = S.P;
   Scratch& Q = S.scratch;
@@ -260,7 +261,7 @@ void compute_rates(System& S) {
   const double t0 = omp_get_wtime();
   prepare_forces(S);
   force_pass(S);
-  add_gravity(S);
+  finish_forces(S);
   S.forces();
   S.times.interaction += omp_get_wtime() - t0;
   const double t1 = omp_get_wtime();
@@ -281,7 +282,7 @@ void fused_rates(System& S) {
   prepare_forces(S);
   S.pairs = fused_pass(S, f);
   finish_density(S, f);
-  add_gravity(S);
+  finish_forces(S);
   S.forces();
   update_turbulence(S);  // the Reynolds stress the next pass uses (kept in the state, for resume)
   S.times.interaction += omp_get_wtime() - t1;
