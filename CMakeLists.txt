@@ -147,6 +147,7 @@ if(BOOMSPH_VALIDATION AND NOT BOOMSPH_SANITIZE)
       Validation.SlickSpreadsAtTheLockReleaseSpeedTenPerThickness  # dx = 0.01: the front runs 17% slow
     LONG
       Validation.AbsorberReflectionPeriod2p5s     # passes; 200 s of CPU
+      Validation.HeavyOilPouredAsASlickFloatsFine  # dx = 0.047: about 2.5 minutes on one core
       Validation.TowedBoomForcesConvergeVertical  # about 9 minutes on two cores each
       Validation.TowedBoomForcesConvergeForwardRaked
       Validation.TowedBoomForcesConvergeTrailing

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/output.hpp"
 #include "validation_common.hpp"
 
 namespace {
@@ -51,6 +52,47 @@ TEST(Validation, InletReleasesTheNominalVolume) {
     EXPECT_NEAR(v / nominal, 1.0, 0.01) << "dx = " << dx << ": released " << v << " m^2, nominal " << nominal;
   }
 }
+
+// docs/model.md §3.5: the heavy oil (995 kg/m^3, g' = 0.049 m/s^2) is poured 4 m wide at 0.05 m/s
+// so that it enters as a slick. A pour enters as a slick when its densimetric Froude number
+// w / sqrt(g' b) is small (0.11 here); the light oil's 1 m at 0.2 m/s, Fr = 0.90 for this oil,
+// is a fountain that carried it 0.7 m down and on to the flume bottom at dx = 0.047 (0.2 m down
+// at 0.094). Afloat, the 0.4 m^2 would be a layer about 0.1 m thick with its centroid about half
+// that below the still waterline. fig5-u03 with its boom held at x = 13 m, 5 m from the pour:
+// 4 s after the pour ends, the oil's centroid (particles weighted by their volume) must lie within
+// 0.1 m of that, 0.05 m below the still waterline (flume.depth), and no oil particle deeper than
+// 0.4 m: the fast pour fails both at either spacing.
+void check_heavy_pour_floats(double dx, const std::string& name) {
+  const std::string out = vt::temp_dir(name);
+  const std::string args = "run " + vt::source("cases/paper/fig5-u03.toml") + " --out " + out +
+                           " --no-progress --set resolution.dx=" + std::to_string(dx) +
+                           " --set boom.speed=0 --set time.end=6 --set time.output_interval=0.5 --set output.pictures=[]";
+  ASSERT_EQ(vt::boomsph(args), 0) << args;
+  const auto snaps = boomsph::read_pvd(out + "/snapshots.pvd");
+  ASSERT_FALSE(snaps.empty());
+  const auto s = boomsph::read_vtu(out + "/" + snaps.back().second);
+  const auto &phase = s.scalars.at("phase"), &kind = s.scalars.at("kind"), &mass = s.scalars.at("mass"),
+             &rho = s.scalars.at("rho");
+  const double level = 2.5;  // the case's flume.depth
+  double vol = 0, vy = 0, deepest = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (kind[i] != 0 || phase[i] != 1) continue;
+    const double v = mass[i] / rho[i];
+    vol += v;
+    vy += v * s.y[i];
+    deepest = std::max(deepest, level - s.y[i]);
+  }
+  ASSERT_GT(vol, 0.3) << "the inlet released " << vol << " m^2 of oil, not 0.4";
+  const double depth = level - vy / vol;
+  std::printf("[ pour     ] dx = %.3f, t = %.2f s: oil centroid %.3f m below the still waterline (afloat: 0.05), "
+              "deepest oil %.3f m\n", dx, snaps.back().first, depth, deepest);
+  EXPECT_NEAR(depth, 0.05, 0.1) << "dx = " << dx;
+  EXPECT_LT(deepest, 0.4) << "dx = " << dx;
+  std::filesystem::remove_all(out);
+}
+
+TEST(Validation, HeavyOilPouredAsASlickFloats) { check_heavy_pour_floats(0.094, "heavy-pour-094"); }
+TEST(Validation, HeavyOilPouredAsASlickFloatsFine) { check_heavy_pour_floats(0.047, "heavy-pour-047"); }
 
 // ---------- the flap wave maker and the porous absorber ----------
 

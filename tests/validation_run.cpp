@@ -37,7 +37,7 @@ int sh_log(const std::string& args, const std::string& log) {
 }
 // A small flume run with every moving part: flap, inlet, absorber, towed heaving boom.
 const std::string kFlume = " --no-progress --set resolution.dx=0.15 --set time.end=0.4 --set time.output_interval=0.1 "
-                           "--set boom.x0=9.0 --set output.pictures=[]";
+                           "--set boom.x0=12.0 --set output.pictures=[]";
 
 std::string last_snapshot(const std::string& dir) {
   const auto entries = boomsph::read_pvd(dir + "/snapshots.pvd");
@@ -127,9 +127,9 @@ TEST(Run, SaysWhenTheTowIsNotComplete) {
     const int rc = std::system((std::string(BOOMSPH_EXE) + " " + args + " > '" + log + "' 2>&1").c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : 255;
   };
-  // x0 = 9 m, 0.7 m/s after a 0.5-s ramp: about 0.11 m of tow by t = 0.4 s
+  // x0 = 12 m, 0.7 m/s after a 0.5-s ramp: about 0.11 m of tow by t = 0.4 s
   ASSERT_EQ(run("run " + src("cases/paper/fig4-light.toml") + " --out " + cut + kFlume, cut + ".log"), 0);
-  ASSERT_EQ(run("run " + src("cases/paper/fig4-light.toml") + " --out " + whole + kFlume + " --set boom.x_end=8.95",
+  ASSERT_EQ(run("run " + src("cases/paper/fig4-light.toml") + " --out " + whole + kFlume + " --set boom.x_end=11.95",
                 whole + ".log"), 0);
   const std::string log_cut = slurp(cut + ".log"), log_whole = slurp(whole + ".log");
   // the line after the verdict is the tow's words of the verdict summary.json records, and names
