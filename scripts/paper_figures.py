@@ -12,7 +12,8 @@ unstable: its last snapshot before it stopped), and its panel says which spacing
 
 The paper gives no times for its "typical instants", so the stages are read from each run's
 timeseries.csv:
-  - poured: the inlet has released all its oil (the first output with oil_not_released = 0);
+  - poured: the inlet has released all its oil (the first output with oil_not_released = 0, and
+    not before the case's inlet.duration);
   - meeting: the boom meets the slick (the first output after that with oil at the boom's face,
     slick_face_thickness > 0); for a run whose oil never reaches the face, half-way to the end;
   - outcome: 1.5 s after the failure (first loss, or the time the boom went under), or the run's
@@ -86,12 +87,24 @@ def pick_run(folders, name):
     return held
 
 
+def inlet_duration(rd):
+    """The run's inlet.duration (s) from its case.toml (0 if it has none)."""
+    try:
+        import tomllib
+        with open(os.path.join(rd, "case.toml"), "rb") as f:
+            return float(tomllib.load(f).get("inlet", {}).get("duration", 0.0))
+    except (OSError, ValueError, ImportError):
+        return 0.0
+
+
 def instants(rd, summary):
     rows = read_series(os.path.join(rd, "timeseries.csv"))
     t = [number(r, "t") for r in rows]
     end = t[-1]
     poured = next((t[i] for i, r in enumerate(rows)
                    if number(r, "oil_released") > 0 and number(r, "oil_not_released") <= 0), t[0])
+    # a coarse inlet releases its one row at once: the pour still lasts inlet.duration
+    poured = max(poured, min(inlet_duration(rd), end))
     meet = next((t[i] for i, r in enumerate(rows)
                  if t[i] > poured and number(r, "slick_face_thickness") > 0), None)
     if meet is None:
