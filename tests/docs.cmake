@@ -14,3 +14,7 @@ set_tests_properties(DocNames DocNamesSelfTest PROPERTIES LABELS docs TIMEOUT 12
 add_test(NAME CampaignTable
          COMMAND ${BOOMSPH_DOCS_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_campaign.py ${CMAKE_SOURCE_DIR}/scripts)
 set_tests_properties(CampaignTable PROPERTIES LABELS docs TIMEOUT 60)
+# scripts/paper_figures.py's choice of runs and instants on designed run folders: tests/test_paper_figures.py.
+add_test(NAME PaperFiguresInstants
+         COMMAND ${BOOMSPH_DOCS_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_paper_figures.py ${CMAKE_SOURCE_DIR}/scripts)
+set_tests_properties(PaperFiguresInstants PROPERTIES LABELS docs TIMEOUT 60)
