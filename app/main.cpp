@@ -13,6 +13,7 @@
 #include "io/case_file.hpp"
 #include "core/errors.hpp"
 #include "io/exit_status.hpp"
+#include "io/files.hpp"
 #include "io/json_file.hpp"
 #include "io/output.hpp"
 #include "io/probe.hpp"
@@ -62,17 +63,9 @@ std::vector<std::pair<double, double>> parse_points(const std::string& s) {
     if (item.find_first_not_of(" \t") == std::string::npos) continue;
     const auto comma = item.find(',');
     if (comma == std::string::npos) throw CaseError(fmt::format("--points: '{}' is not x,y", item));
-    try {
-      std::size_t p1 = 0, p2 = 0;
-      const std::string a = item.substr(0, comma), b = item.substr(comma + 1);
-      const double x = std::stod(a, &p1), y = std::stod(b, &p2);
-      if (a.find_first_not_of(" \t", p1) != std::string::npos || b.find_first_not_of(" \t", p2) != std::string::npos ||
-          !std::isfinite(x) || !std::isfinite(y))
-        throw std::invalid_argument("bad");
-      out.emplace_back(x, y);
-    } catch (const std::exception&) {
-      throw CaseError(fmt::format("--points: '{}' is not x,y", item));
-    }
+    const auto x = parse_number_text(item.substr(0, comma)), y = parse_number_text(item.substr(comma + 1));
+    if (!x || !y) throw CaseError(fmt::format("--points: '{}' is not x,y", item));
+    out.emplace_back(*x, *y);
   }
   if (out.empty()) throw CaseError("--points: no point given (\"x,y;x,y\")");
   return out;
@@ -159,16 +152,9 @@ int cmd_picture(const std::string& dir, double time, bool zoom, const std::strin
       std::stringstream ss(view_text);
       std::string item;
       while (std::getline(ss, item, ',')) {
-        std::size_t used = 0;
-        double v = 0;
-        try {
-          v = std::stod(item, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(v))
-          throw CaseError(fmt::format("--view: '{}' is not a number (give xmin,xmax,ymin,ymax in metres)", item));
-        view.push_back(v);
+        const auto v = parse_number_text(item);
+        if (!v) throw CaseError(fmt::format("--view: '{}' is not a number (give xmin,xmax,ymin,ymax in metres)", item));
+        view.push_back(*v);
       }
       if (view.size() != 4 || !(view[0] < view[1]) || !(view[2] < view[3]))
         throw CaseError(fmt::format("--view '{}': give xmin,xmax,ymin,ymax in metres, xmin < xmax and ymin < ymax",

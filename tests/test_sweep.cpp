@@ -9,6 +9,7 @@
 
 #include "io/case_file.hpp"
 #include "core/errors.hpp"
+#include "io/files.hpp"
 #include "post/sweep.hpp"
 
 #include "test_util.hpp"
@@ -193,4 +194,12 @@ TEST(Sweep, DraftAndFroudeNumber) {
   // no oil lighter than water: no Froude number
   const Case same = load_case(dir + "fig4-light.toml", {"phases.1.rho0=1000"});
   EXPECT_TRUE(std::isnan(densimetric_froude(same, 0.5)));
+}
+
+// The command line's numbers (--vary, --view, --points): the whole text one finite number.
+TEST(CommandLineNumber, WholeTextOneFiniteNumber) {
+  EXPECT_EQ(parse_number_text("0.25"), 0.25);
+  EXPECT_EQ(parse_number_text(" -3e-2 \t"), -0.03);
+  for (const char* bad : {"", " ", "a", "1.0x", "1,2", "nan", "inf", "1e999"})
+    EXPECT_FALSE(parse_number_text(bad).has_value()) << "'" << bad << "'";
 }

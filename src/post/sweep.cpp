@@ -17,6 +17,7 @@
 #include "post/cairo_canvas.hpp"
 #include "io/case_file.hpp"
 #include "core/errors.hpp"
+#include "io/files.hpp"
 #include "io/json_file.hpp"
 #include "io/output.hpp"
 #include "io/summary.hpp"
@@ -29,16 +30,9 @@ namespace boomsph {
 namespace {
 
 double parse_number(const std::string& s, const std::string& spec) {
-  std::size_t p = 0;
-  double v = 0;
-  try {
-    v = std::stod(s, &p);
-  } catch (const std::exception&) {
-    p = 0;
-  }
-  if (p == 0 || s.find_first_not_of(" \t", p) != std::string::npos || !std::isfinite(v))
-    throw CaseError(fmt::format("--vary '{}': '{}' is not a number", spec, s));
-  return v;
+  const auto v = parse_number_text(s);
+  if (!v) throw CaseError(fmt::format("--vary '{}': '{}' is not a number", spec, s));
+  return *v;
 }
 
 std::string trim(const std::string& s) {
