@@ -153,7 +153,15 @@ def main():
                                         "--width", str(a.width), "-o", png], capture_output=True, text=True)
                     if r.returncode != 0:
                         fail(f"boomsph picture {rd} --time {when[stage]:.6g}: exit {r.returncode}: {r.stderr.strip()}")
-                    col.append((stage, when[stage], mpimg.imread(png)))
+                    # the snapshot drawn: the first at or after the instant ("... at t = T s -> FILE")
+                    drawn = when[stage]
+                    if " at t = " in r.stdout:
+                        try:
+                            drawn = float(r.stdout.split(" at t = ")[1].split(" s")[0])
+                        except ValueError:
+                            pass
+                    when[stage] = drawn
+                    col.append((stage, drawn, mpimg.imread(png)))
                 panels.append((name, dx, status, col))
             h, w = panels[0][3][0][2].shape[:2]
             dpi = 100
