@@ -182,22 +182,16 @@ double render_snapshot_png(const Case& c, const std::string& run_dir, double tim
   if (!fs::exists(pvd)) throw IoError(fmt::format("{}: not found ({} holds no snapshots)", pvd, run_dir));
   const auto snaps = read_pvd(pvd);
   if (snaps.empty()) throw IoError(fmt::format("{}: lists no snapshot", pvd));
-  // the first snapshot at or after `time` (a thousandth of an output interval's slack)
+  // the first snapshot at or after `time` (a relative slack of 1e-6 for the pvd's rounded times)
   const double eps = 1e-6 * std::max(1.0, std::abs(time));
   auto it = std::find_if(snaps.begin(), snaps.end(), [&](const auto& s) { return s.first >= time - eps; });
   if (it == snaps.end())
     throw CaseError(fmt::format("--time {}: {} holds no snapshot at or after it (the last is at t = {:.6g} s)", time,
                                 run_dir, snaps.back().first));
   const FrameData f(read_vtu(run_dir + "/" + it->second));
-  PictureOptions o = detail::base_options(c);
+  PictureOptions o = view.size() == 4 ? detail::zoom_options(c, view) : detail::base_options(c);
   o.width = width;
-  if (view.size() == 4) {
-    o.view_auto = false;
-    o.xmin = view[0], o.xmax = view[1], o.ymin = view[2], o.ymax = view[3];
-    o.arrow_columns = 36;
-  }
-  PictureInput in = f.input(c);
-  render_png(in, o, path);
+  render_png(f.input(c), o, path);
   return f.time;
 }
 

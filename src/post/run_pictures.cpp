@@ -55,6 +55,14 @@ PictureOptions base_options(const Case& c) {
   return o;
 }
 
+PictureOptions zoom_options(const Case& c, const std::vector<double>& view) {
+  PictureOptions o = base_options(c);
+  o.view_auto = false;
+  o.xmin = view[0], o.xmax = view[1], o.ymin = view[2], o.ymax = view[3];
+  o.arrow_columns = 36;
+  return o;
+}
+
 void warn(const std::string& file, const std::string& what) {
   fmt::print(stderr, "boomsph: warning: could not write {}: {}\n", file, what);
 }
@@ -113,10 +121,7 @@ void draw_state(const std::string& dir, const Simulation& sim, const std::string
   if (z.size() == 4) {
     const std::string zf = "pictures/" + stem + "_zoom.png";
     try {
-      PictureOptions o = base_options(c);
-      o.view_auto = false;
-      o.xmin = z[0], o.xmax = z[1], o.ymin = z[2], o.ymax = z[3];
-      o.arrow_columns = 36;
+      const PictureOptions o = detail::zoom_options(c, z);
       PictureInput zi = in;
       zi.title = c.name + " (zoom)";
       render_png(zi, o, dir + "/" + zf);

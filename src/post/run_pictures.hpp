@@ -23,6 +23,10 @@ PictureInput input_of(const Simulation& sim);
 /// The options of a run's pictures: arrows for the carrier (the water).
 PictureOptions base_options(const Case& c);
 
+/// The options of a zoomed picture: base_options with the view fixed to `view`, [xmin, xmax,
+/// ymin, ymax] in metres, and fewer arrow columns.
+PictureOptions zoom_options(const Case& c, const std::vector<double>& view);
+
 /// The options of an animation's frames (smaller pictures) with the view fixed.
 PictureOptions frame_options(const Case& c, const std::array<double, 4>& view);
 
