@@ -316,6 +316,33 @@ HWY_INLINE void separation(const Frame& fr, VecT<DH> xa, VecT<DH> ya, hn::Vec<hn
   ry = hn::Sub(ya, hn::GatherIndex(d, fr.y, vi64));
 }
 
+// Float lanes without records: the separations of particle (xa, ya) from the neighbours vi,
+// gathered in double, half a vector at a time, then rounded to float (the values the records give).
+template <class D>
+HWY_INLINE void separation_float(const Frame& fr, double xa, double ya, hn::Vec<hn::RebindToSigned<D>> vi, VecT<D>& rx,
+                                 VecT<D>& ry) {
+  const D d;
+#if HWY_TARGET == HWY_SCALAR
+  // one lane: no halves; the separation in double for that lane
+  const hn::Rebind<double, D> dd;
+  VecT<decltype(dd)> rxd, ryd;
+  separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), hn::PromoteTo(hn::Rebind<int64_t, D>(), vi), rxd, ryd);
+  rx = hn::DemoteTo(d, rxd);
+  ry = hn::DemoteTo(d, ryd);
+#else
+  const hn::RebindToSigned<D> di32;
+  const hn::Half<D> dh;
+  const hn::Rebind<double, decltype(dh)> dd;
+  const hn::Rebind<int64_t, decltype(dh)> di64;
+  const auto lo = hn::PromoteTo(di64, hn::LowerHalf(vi)), hi = hn::PromoteTo(di64, hn::UpperHalf(hn::Half<decltype(di32)>(), vi));
+  VecT<decltype(dd)> rxl, ryl, rxh, ryh;
+  separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), lo, rxl, ryl);
+  separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), hi, rxh, ryh);
+  rx = hn::Combine(d, hn::DemoteTo(dh, rxh), hn::DemoteTo(dh, rxl));
+  ry = hn::Combine(d, hn::DemoteTo(dh, ryh), hn::DemoteTo(dh, ryl));
+#endif
+}
+
 // Fills g for the pairs (a, idx[k]), k < m; false when none is within the support. W and F are
 // zero outside the support, so every term of such a lane is zero.
 template <KernelType KT, class D>
@@ -329,37 +356,23 @@ HWY_INLINE bool geometry(const Frame& fr, double xa, double ya, const std::uint3
     const hn::Rebind<int32_t, D> di32;
     const auto vi32 = m < N ? hn::MaskedLoad(hn::FirstN(di32, m), di32, src) : hn::LoadU(di32, src);
     g.vi = hn::PromoteTo(hn::RebindToSigned<D>(), vi32);
-    // the neighbours' record 0, and from it the separation (minimum image)
-    load_fields(d, fr.rec0, idx, m, g.b, &fr, xa, ya);
-    rx = g.b[kRX], ry = g.b[kRY];
-  } else if constexpr (has_records<D>()) {
-    // float lanes from the records: the separations in double, then rounded to float
-    const hn::RebindToSigned<D> di32;
-    g.vi = m < N ? hn::MaskedLoad(hn::FirstN(di32, m), di32, src) : hn::LoadU(di32, src);
-    load_fields(d, fr.rec0, idx, m, g.b, &fr, xa, ya);
-    rx = g.b[kRX], ry = g.b[kRY];
+    if (fr.rec0) {
+      // the neighbours' record 0, and from it the separation (minimum image)
+      load_fields(d, fr.rec0, idx, m, g.b, &fr, xa, ya);
+      rx = g.b[kRX], ry = g.b[kRY];
+    } else {
+      separation<D>(fr, hn::Set(d, xa), hn::Set(d, ya), g.vi, rx, ry);
+    }
   } else {
-    // float lanes: the separations in double, half a vector at a time, then rounded to float
     const hn::RebindToSigned<D> di32;
     g.vi = m < N ? hn::MaskedLoad(hn::FirstN(di32, m), di32, src) : hn::LoadU(di32, src);
-#if HWY_TARGET == HWY_SCALAR
-    // one lane: no halves; the separation in double for that lane
-    const hn::Rebind<double, D> dd;
-    VecT<decltype(dd)> rxd, ryd;
-    separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), hn::PromoteTo(hn::Rebind<int64_t, D>(), g.vi), rxd, ryd);
-    rx = hn::DemoteTo(d, rxd);
-    ry = hn::DemoteTo(d, ryd);
-#else
-    const hn::Half<D> dh;
-    const hn::Rebind<double, decltype(dh)> dd;
-    const hn::Rebind<int64_t, decltype(dh)> di64;
-    const auto lo = hn::PromoteTo(di64, hn::LowerHalf(g.vi)), hi = hn::PromoteTo(di64, hn::UpperHalf(hn::Half<decltype(di32)>(), g.vi));
-    VecT<decltype(dd)> rxl, ryl, rxh, ryh;
-    separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), lo, rxl, ryl);
-    separation<decltype(dd)>(fr, hn::Set(dd, xa), hn::Set(dd, ya), hi, rxh, ryh);
-    rx = hn::Combine(d, hn::DemoteTo(dh, rxh), hn::DemoteTo(dh, rxl));
-    ry = hn::Combine(d, hn::DemoteTo(dh, ryh), hn::DemoteTo(dh, ryl));
-#endif
+    if (has_records<D>() && fr.rec0) {
+      // float lanes from the records: the separations in double, then rounded to float
+      load_fields(d, fr.rec0, idx, m, g.b, &fr, xa, ya);
+      rx = g.b[kRX], ry = g.b[kRY];
+    } else {
+      separation_float<D>(fr, xa, ya, g.vi, rx, ry);
+    }
   }
   const V r2 = hn::Add(hn::Mul(rx, rx), hn::Mul(ry, ry));
   auto in = hn::Lt(r2, C(d, fr.support2));
@@ -1153,7 +1166,7 @@ void wall_sums_pass(System& S) {
     Inputs<T> in{S};
     detail::WallArgs<T> q{};
     q.fr = frame_of(S);
-    q.fr.rec0 = record0(S, nullptr, nullptr);
+    // no records: a fluid particle's few solid neighbours' positions are gathered
     q.vx = in.of(P.vx, kVx), q.vy = in.of(P.vy, kVy), q.rho = in.of(P.rho, kRho), q.p = in.of(P.p, kP);
     q.grx = in.of(Q.grx, kGrx), q.gry = in.of(Q.gry, kGry);
     q.num = Q.wnum.data(), q.den = Q.wden.data(), q.ux = Q.wux.data(), q.uy = Q.wuy.data();

@@ -70,14 +70,21 @@ void update_neighbours(System& S, double hdt) {
   const std::size_t n = S.P.size();
   bool rebuild = S.nlist.size() != n || S.grid.cell_of.size() != n;
   if (!rebuild) {
+    const double limit = 0.95 * (S.grid.cell - S.K.support());
+    // a particle whose displacement and look-ahead are each below a quarter of the limit (less a
+    // margin for rounding) cannot reach it: its two square roots are skipped, and the decision is
+    // the same as with every particle's
+    const double q = 0.25 * limit * (1.0 - 1e-6), q2 = q * q, hdt2 = hdt * hdt;
     double dmax = 0;
 #pragma omp parallel for schedule(static) reduction(max : dmax)
     for (std::size_t i = 0; i < n; ++i) {
       const double ex = S.P.x[i] - S.P.xref[i], ey = S.P.y[i] - S.P.yref[i];
-      const double d = std::sqrt(ex * ex + ey * ey) + hdt * std::sqrt(S.P.vx[i] * S.P.vx[i] + S.P.vy[i] * S.P.vy[i]);
+      const double e2 = ex * ex + ey * ey, v2 = S.P.vx[i] * S.P.vx[i] + S.P.vy[i] * S.P.vy[i];
+      if (e2 < q2 && hdt2 * v2 < q2) continue;
+      const double d = std::sqrt(e2) + hdt * std::sqrt(v2);
       dmax = std::max(dmax, d);
     }
-    rebuild = !(2.0 * dmax < 0.95 * (S.grid.cell - S.K.support()));
+    rebuild = !(2.0 * dmax < limit);
   }
   if (rebuild) {
     neighbour_search(S);
@@ -367,17 +374,18 @@ void free_surface_rule(System& S) {
 double stable_dt(const System& S) {
   const Model& m = S.model();
   const Particles& P = S.P;
-  double vmax = 0, amax = 0, numax = 0;
+  // the largest |v|^2 and |a|^2, and one square root of each: the square root is correctly rounded
+  // and monotonic, so sqrt(max) is max(sqrt), bit for bit
+  double v2max = 0, a2max = 0, numax = 0;
   const std::size_t n = P.size();
-#pragma omp parallel for schedule(static) reduction(max : vmax, amax, numax)
+#pragma omp parallel for schedule(static) reduction(max : v2max, a2max, numax)
   for (std::size_t i = 0; i < n; ++i) {
     if (P.kind[i] != kFluid) continue;
-    const double v = std::sqrt(P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i]);
-    vmax = std::max(vmax, v);
-    amax = std::max(amax, std::sqrt(P.ax[i] * P.ax[i] + P.ay[i] * P.ay[i]));
+    v2max = std::max(v2max, P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i]);
+    a2max = std::max(a2max, P.ax[i] * P.ax[i] + P.ay[i] * P.ay[i]);
     numax = std::max(numax, S.nu[static_cast<std::size_t>(P.phase[i])] + (P.turbulence ? P.nut[i] : 0.0));
   }
-  vmax = std::max(vmax, S.components_max_speed());
+  const double vmax = std::max(std::sqrt(v2max), S.components_max_speed()), amax = std::sqrt(a2max);
   const double h = S.K.h;
   double dt = m.cfl * h / (S.c0 + vmax);
   if (amax > 0) dt = std::min(dt, m.cfl * std::sqrt(h / amax));

@@ -27,6 +27,17 @@ TEST(ThreadGovernor, KeepsTwoThreadsWhenTheyAreFaster) {
   EXPECT_GT(two, 2000 - 4 * (ThreadGovernor::kWindow + 1));
 }
 
+TEST(ThreadGovernor, LooksAtOneThreadEndEarlyWhenItIsSlower) {
+  ThreadGovernor g;
+  g.set_max(2);
+  // one thread 1.4 times slower than two (the paper's case on a quiet 2-core machine): each look
+  // at one thread ends after its first kGiveUpSteps timed steps (plus the untimed one)
+  const long two = run(g, 2000, [](int n) { return n == 2 ? 1.0e-3 : 1.4e-3; });
+  EXPECT_EQ(g.threads(), 2);
+  const long looks = 6;  // at waits of 40, 80, 160, 320, 640, 1280 at most
+  EXPECT_GE(two, 2000 - looks * (ThreadGovernor::kGiveUpSteps + 1));
+}
+
 TEST(ThreadGovernor, DropsToOneThreadWhenACoreIsBusy) {
   ThreadGovernor g;
   g.set_max(2);
