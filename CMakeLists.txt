@@ -145,9 +145,11 @@ if(BOOMSPH_VALIDATION AND NOT BOOMSPH_SANITIZE)
     KNOWN_FAILURES
       Validation.AbsorberReflectionPaperLayer     # the paper's layer reflects Kr = 0.3-0.47
       Validation.SlickSpreadsAtTheLockReleaseSpeedTenPerThickness  # dx = 0.01: the front runs 17% slow
+      Validation.SubmergedHeavyOilBlobRisesCoarse  # dx = 0.094: the heavy-oil blob sinks 0.8 m in 4 s
     LONG
       Validation.AbsorberReflectionPeriod2p5s     # passes; 200 s of CPU
       Validation.HeavyOilPouredAsASlickFloatsFine  # dx = 0.047: about 2.5 minutes on one core
+      Validation.SubmergedHeavyOilBlobRises        # dx = 0.047: about 35 s on one core; passes
       Validation.TowedBoomForcesConvergeVertical  # about 9 minutes on two cores each
       Validation.TowedBoomForcesConvergeForwardRaked
       Validation.TowedBoomForcesConvergeTrailing

@@ -94,6 +94,45 @@ void check_heavy_pour_floats(double dx, const std::string& name) {
 TEST(Validation, HeavyOilPouredAsASlickFloats) { check_heavy_pour_floats(0.094, "heavy-pour-094"); }
 TEST(Validation, HeavyOilPouredAsASlickFloatsFine) { check_heavy_pour_floats(0.047, "heavy-pour-047"); }
 
+// cases/validation/heavy-blob.toml: a 1 x 0.4 m blob of the heavy oil, 0.5% lighter than the
+// water, released at rest with its top 1.1 m below the still surface, the paper's model. Whatever
+// its shape does, buoyancy lifts it: a rigid body of its size starting from rest would rise
+// g' t^2 / (2 (1 + C_a)) = 0.13 m in 4 s (g' = 0.049 m/s^2; C_a = pi a^2 / (2a x 0.4) = 1.96, the
+// added mass of an ellipse of half-width a = 0.5 m moving broadside on), more as it narrows, less
+// with drag. Its centroid (particles weighted by volume) must rise by at least 0.05 m in 4 s.
+// At dx = 0.047 it rises (0.21 m, measured 2026-12-24); at 0.094 (4 x 11 particles) it sinks to
+// 0.4 m above the bottom, a known failure: the heavy-oil verdicts at 0.094 (docs/paper.md) rest on
+// a slick that cannot hold its buoyancy once it is submerged.
+void check_heavy_blob_rises(double dx, const std::string& name) {
+  const std::string out = vt::temp_dir(name);
+  const std::string args = "run " + vt::source("cases/validation/heavy-blob.toml") + " --out " + out +
+                           " --no-progress --set resolution.dx=" + std::to_string(dx);
+  ASSERT_EQ(vt::boomsph(args), 0) << args;
+  const auto snaps = boomsph::read_pvd(out + "/snapshots.pvd");
+  ASSERT_GE(snaps.size(), 2u);
+  auto centroid = [&](const std::string& file) {
+    const auto s = boomsph::read_vtu(out + "/" + file);
+    const auto &phase = s.scalars.at("phase"), &kind = s.scalars.at("kind"), &mass = s.scalars.at("mass"),
+               &rho = s.scalars.at("rho");
+    double vol = 0, vy = 0;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (kind[i] != 0 || phase[i] != 1) continue;
+      vol += mass[i] / rho[i];
+      vy += mass[i] / rho[i] * s.y[i];
+    }
+    return vol > 0 ? vy / vol : std::nan("");
+  };
+  const double y0 = centroid(snaps.front().second), y1 = centroid(snaps.back().second);
+  std::printf("[ blob     ] dx = %.3f: oil centroid %.3f m at t = %.1f s, %.3f m at t = %.1f s (rise %+.3f m)\n", dx, y0,
+              snaps.front().first, y1, snaps.back().first, y1 - y0);
+  EXPECT_NEAR(snaps.back().first, 4.0, 1e-6);
+  EXPECT_GT(y1 - y0, 0.05) << "dx = " << dx << ": the blob's centroid went from " << y0 << " to " << y1 << " m";
+  std::filesystem::remove_all(out);
+}
+
+TEST(Validation, SubmergedHeavyOilBlobRises) { check_heavy_blob_rises(0.047, "heavy-blob-047"); }
+TEST(Validation, SubmergedHeavyOilBlobRisesCoarse) { check_heavy_blob_rises(0.094, "heavy-blob-094"); }
+
 // ---------- the flap wave maker and the porous absorber ----------
 
 // Linear wave-maker theory for a flap hinged on the bottom (Dean & Dalrymple, "Water Wave
