@@ -58,7 +58,8 @@ struct ForceArgs {
   const T *cxx, *cxy, *cyy;  // the correction matrix L
   double *axy, *fx, *fy;  // axy: the fluid's pair acceleration, (ax, ay) a particle
   double cp, p_i, ach, gvx_g, gvy_g;
-  bool colagrossi, harmonic, difference, repulsion, av, no_slip, hydro_wall, extrapolated;
+  double rep_D, rep_r0sq;  // the fluid-wall repulsion (terms::wall_repulsion): D, r0^2
+  bool colagrossi, harmonic, difference, repulsion, av, no_slip, hydro_wall, extrapolated, wall_rep;
 };
 
 template <class T>
@@ -827,6 +828,13 @@ struct ForceV {
       acc.x = hn::Sub(acc.x, hn::Mul(hn::Mul(hn::Mul(A.rho, Vw), pi), g.gx));
       acc.y = hn::Sub(acc.y, hn::Mul(hn::Mul(hn::Mul(A.rho, Vw), pi), g.gy));
     }
+    if (q.wall_rep) {
+      const V r0sq = C(d, q.rep_r0sq);
+      const V k = terms::wall_repulsion(hn::And(g.in, hn::Lt(g.r2, r0sq)), C(d, q.rep_D), r0sq, g.r2,
+                                        C(d, 1e-6 * q.rep_r0sq), z);
+      acc.x = hn::Add(acc.x, hn::Mul(k, g.rx));
+      acc.y = hn::Add(acc.y, hn::Mul(k, g.ry));
+    }
     A.ax = hn::Add(A.ax, acc.x), A.ay = hn::Add(A.ay, acc.y);
     double* const arr[2] = {q.fx, q.fy};
     const V vals[2] = {hn::Neg(hn::Mul(A.m, acc.x)), hn::Neg(hn::Mul(A.m, acc.y))};
@@ -1124,6 +1132,9 @@ detail::ForceArgs<T> force_args(System& S, const detail::DensityArgs<T>* reuse =
   q.difference = m.interface_term == Model::InterfaceTerm::Difference;
   q.repulsion = m.interface_pressure > 0;
   q.p_i = m.interface_pressure;
+  q.wall_rep = m.wall_repulsion > 0;
+  q.rep_D = S.c0 * S.c0 / 20.0;
+  q.rep_r0sq = (m.wall_repulsion * m.dx) * (m.wall_repulsion * m.dx);
   q.av = m.artificial_viscosity > 0;
   q.no_slip = m.wall_no_slip;
   q.hydro_wall = m.wall_pressure == Model::WallPressure::MirrorHydrostatic;

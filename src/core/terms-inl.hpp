@@ -135,6 +135,21 @@ inline V2<T> wall_force(T V_b, T rho_a, T p_a, T p_b, T mu_a2, T rg, T r2_eta, T
   return {fp * cgx + fv * uabx, fp * cgy + fv * uaby};
 }
 
+/// A short-range repulsion between fluid particle a and a wall or body particle b closer than r0
+/// (physics.wall_repulsion = r0 / dx; Monaghan 1994's Lennard-Jones form with exponents 12 and 4):
+/// a's acceleration is k r_ab with k = D ((r0/r)^12 - (r0/r)^4) / r^2 where r < r0 (`near`), 0
+/// elsewhere. It stops a particle that the pressure term lets into a wall (a particle whose
+/// pressure is tensile gets no push from the wall, wall_force); the wall or body particle gets
+/// -m_a k r_ab. D is c0^2 / 20 (the passes), Monaghan's 5 g H for c0 = 10 sqrt(g H). `tiny`: a
+/// positive r^2 far below r0^2 (coincident particles).
+template <class M, class T>
+inline T wall_repulsion(M near, T D, T r0sq, T r2, T tiny, T zero) {
+  const T r2s = Max(r2, tiny);
+  const T q = r0sq / r2s;  // (r0 / r)^2
+  const T q2 = q * q;
+  return IfThenElse(near, D * (q2 * q2 * q2 - q2) / r2s, zero);
+}
+
 /// The pressure a wall particle carries for fluid particle a in the mirror forms (see
 /// wall_force): p_a, or p_a + rho_a g.(r_b - r_a) with r_ab = r_a - r_b = (rx, ry).
 template <class T>

@@ -143,6 +143,27 @@ TEST(Terms, WallForceRepelsAndClampsTension) {
   EXPECT_LT(s.x, 0.0);
 }
 
+TEST(Terms, WallRepulsionPushesOutWithinItsRangeOnly) {
+  // r0 = 0.75 dx at dx = 0.04, D = c0^2 / 20 for c0 = 50 m/s; k is a's acceleration over r_ab
+  const double r0 = 0.03, r0sq = r0 * r0, D = 50.0 * 50.0 / 20.0, tiny = 1e-6 * r0sq;
+  auto k = [&](double r) { return wall_repulsion(r * r < r0sq, D, r0sq, r * r, tiny, 0.0); };
+  EXPECT_EQ(k(r0), 0.0);         // none at r0
+  EXPECT_EQ(k(0.04), 0.0);       // nor beyond (a fluid particle at rest, one dx from the wall)
+  EXPECT_GT(k(0.95 * r0), 0.0);  // within: along r_ab, away from the wall particle
+  EXPECT_GT(k(0.5 * r0), k(0.8 * r0));
+  // the Lennard-Jones form: D ((r0/r)^12 - (r0/r)^4) / r^2
+  const double r = 0.5 * r0;
+  EXPECT_NEAR(k(r), D * (std::pow(2.0, 12) - std::pow(2.0, 4)) / (r * r), 1e-9 * k(r));
+  // the work it does from r0 to r0/2 stops a particle arriving at 5 m/s (v^2 / 2 = 12.5 m^2/s^2)
+  double work = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const double a = r0 * (1.0 - 0.5 * (i + 0.5) / 10000);
+    work += k(a) * a * (0.5 * r0 / 10000);
+  }
+  EXPECT_GT(work, 12.5);
+  EXPECT_EQ(wall_repulsion(false, D, r0sq, 0.0, tiny, 0.0), 0.0);  // coincident and masked off: no NaN
+}
+
 TEST(Terms, WallPressureAverageCarriesTheHydrostaticAndTheBodysAcceleration) {
   // fluid 0.1 m above the wall particle, p_f = 1000 Pa: the wall carries p_f + rho g 0.1
   const double g = -9.81;
