@@ -83,6 +83,14 @@ TEST(Stepped, FirstAndGrossLossAreTheLowestCompleteStepsAtTheirRates) {
   EXPECT_FALSE(s[2].complete);
   EXPECT_TRUE(s[1].complete);
   EXPECT_EQ(first_step_at_loss(s, 0.02), -1);
+  // nor one the run left after the part but before the hold's end (its last part would be the
+  // step's first seconds)
+  short_run = rows();
+  short_run.resize(53);  // up to 26 s: stair 2 held 6 s of 10
+  s = reduce_steps(short_run, {0.3, 0.35, 0.4}, 10.0, 0.5);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_FALSE(s[2].complete);
+  EXPECT_EQ(first_step_at_loss(s, 0.02), -1);
 }
 
 TEST(Stepped, ReadsTheTimeSeriesColumnsByName) {

@@ -120,7 +120,11 @@ std::vector<StepResult> reduce_steps(const std::vector<StepRow>& rows, const std
     s.t_start = at.front()->t;
     s.t_end = at.back()->t;
     const double from = s.t_end - part * hold;
-    s.complete = s.t_start <= from + 1e-9 * std::max(1.0, hold);
+    // complete: held for the whole hold, to within one and a half of its rows' spacing (its rows
+    // run from the first at the speed to the last before the next); a step the run left early is
+    // not, even when it lasted the reduced part (that part would then be the step's start)
+    const double spacing = at.size() > 1 ? (s.t_end - s.t_start) / static_cast<double>(at.size() - 1) : 0.0;
+    s.complete = s.t_end - s.t_start >= hold - 1.5 * spacing - 1e-9 * std::max(1.0, hold);
     std::vector<const StepRow*> w;
     for (const StepRow* r : at)
       if (r->t >= from - 1e-9 * std::max(1.0, hold)) w.push_back(r);

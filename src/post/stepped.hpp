@@ -47,7 +47,7 @@ struct StepResult {
   double speed = 0;            // the step's target speed (m/s)
   double t_start = 0, t_end = 0;  // its first and last row's times (s)
   double window_start = 0;     // the first row of the part it is reduced over (s)
-  bool complete = false;       // the run held it for at least the part reduced over
+  bool complete = false;       // the run held it for its whole hold
   double tow_force = std::numeric_limits<double>::quiet_NaN();       // N/m: mean boom_fx_mean
   double loss_rate = std::numeric_limits<double>::quiet_NaN();       // m^2/s: the lost volume's rise / duration
   double head_thickness = std::numeric_limits<double>::quiet_NaN();  // m: mean (finite rows)
@@ -61,8 +61,8 @@ struct StepResult {
 /// The steps of a staircase from the run's rows: each speed in `speeds` (ascending) is the rows
 /// whose target is that speed (within 1e-9 m/s); a step is reduced over its rows in the last
 /// `part` (0 < part <= 1) of the hold, [t_end - part * hold, t_end]. A speed with no rows (the
-/// run ended before it) gives no step; a step whose rows span less than part * hold is not
-/// complete.
+/// run ended before it) gives no step; a step whose rows span less than the hold (less one and a
+/// half of their spacing) is not complete: the run left it early.
 std::vector<StepResult> reduce_steps(const std::vector<StepRow>& rows, const std::vector<double>& speeds, double hold,
                                      double part);
 
