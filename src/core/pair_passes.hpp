@@ -12,7 +12,8 @@
 // A vector of neighbours is read from packed records built once a pass (8 doubles a particle:
 // position, velocity, mass, volume, density and phase; the force pass adds a second record of its
 // stresses and viscosity): one aligned load a neighbour and an in-register transpose, instead of a
-// gather a field. On AVX-512 the neighbours' share of the density pass is transposed back and
+// gather a field. The wall-pressure pass, whose pairs are few (the fluid next to walls), builds no
+// record: it gathers the positions. On AVX-512 the neighbours' share of the density pass is transposed back and
 // added with one vector read-modify-write a neighbour; the force pass adds a neighbour's (ax, ay)
 // with one 128-bit read-modify-write (SSE4 and up).
 //
