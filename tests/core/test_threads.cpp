@@ -46,7 +46,7 @@ TEST(ThreadGovernor, DropsToOneThreadWhenACoreIsBusy) {
   EXPECT_EQ(g.threads(), 1);
   // the first 40 steps and the first window at two threads, then each look back at two ends
   // after the first kGiveUpSteps timed steps (plus the untimed one)
-  const long looks = 5;  // looks at two threads in 3000 steps, at waits of 200, 400, 800, 1600 at most
+  const long looks = 2;  // looks at two threads in 3000 steps: the first 1000 steps after the drop, the next 2000 later
   EXPECT_LE(two, 40 + ThreadGovernor::kWindow + 1 + looks * (ThreadGovernor::kGiveUpSteps + 1));
 }
 
