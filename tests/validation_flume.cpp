@@ -53,6 +53,27 @@ TEST(Validation, InletReleasesTheNominalVolume) {
   }
 }
 
+// The oil in a snapshot (fluid particles of phase 1): its volume (sum m / rho), the
+// volume-weighted mean height of its particles and the lowest particle's height.
+struct OilExtent {
+  double volume = 0, centroid_y = std::nan(""), lowest_y = std::nan("");
+};
+OilExtent oil_extent(const boomsph::Snapshot& s) {
+  const auto &phase = s.scalars.at("phase"), &kind = s.scalars.at("kind"), &mass = s.scalars.at("mass"),
+             &rho = s.scalars.at("rho");
+  OilExtent e;
+  double vy = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (kind[i] != 0 || phase[i] != 1) continue;
+    const double v = mass[i] / rho[i];
+    e.volume += v;
+    vy += v * s.y[i];
+    e.lowest_y = std::isnan(e.lowest_y) ? s.y[i] : std::min(e.lowest_y, s.y[i]);
+  }
+  if (e.volume > 0) e.centroid_y = vy / e.volume;
+  return e;
+}
+
 // docs/model.md §3.5: the heavy oil (995 kg/m^3, g' = 0.049 m/s^2) is poured 4 m wide at 0.05 m/s
 // so that it enters as a slick. A pour enters as a slick when its densimetric Froude number
 // w / sqrt(g' b) is small (0.11 here); the light oil's 1 m at 0.2 m/s, Fr = 0.90 for this oil,
@@ -70,20 +91,10 @@ void check_heavy_pour_floats(double dx, const std::string& name) {
   ASSERT_EQ(vt::boomsph(args), 0) << args;
   const auto snaps = boomsph::read_pvd(out + "/snapshots.pvd");
   ASSERT_FALSE(snaps.empty());
-  const auto s = boomsph::read_vtu(out + "/" + snaps.back().second);
-  const auto &phase = s.scalars.at("phase"), &kind = s.scalars.at("kind"), &mass = s.scalars.at("mass"),
-             &rho = s.scalars.at("rho");
+  const OilExtent oil = oil_extent(boomsph::read_vtu(out + "/" + snaps.back().second));
   const double level = 2.5;  // the case's flume.depth
-  double vol = 0, vy = 0, deepest = 0;
-  for (std::size_t i = 0; i < s.x.size(); ++i) {
-    if (kind[i] != 0 || phase[i] != 1) continue;
-    const double v = mass[i] / rho[i];
-    vol += v;
-    vy += v * s.y[i];
-    deepest = std::max(deepest, level - s.y[i]);
-  }
-  ASSERT_GT(vol, 0.3) << "the inlet released " << vol << " m^2 of oil, not 0.4";
-  const double depth = level - vy / vol;
+  ASSERT_GT(oil.volume, 0.3) << "the inlet released " << oil.volume << " m^2 of oil, not 0.4";
+  const double depth = level - oil.centroid_y, deepest = std::max(0.0, level - oil.lowest_y);
   std::printf("[ pour     ] dx = %.3f, t = %.2f s: oil centroid %.3f m below the still waterline (afloat: 0.05), "
               "deepest oil %.3f m\n", dx, snaps.back().first, depth, deepest);
   EXPECT_NEAR(depth, 0.05, 0.1) << "dx = " << dx;
@@ -110,18 +121,7 @@ void check_heavy_blob_rises(double dx, const std::string& name) {
   ASSERT_EQ(vt::boomsph(args), 0) << args;
   const auto snaps = boomsph::read_pvd(out + "/snapshots.pvd");
   ASSERT_GE(snaps.size(), 2u);
-  auto centroid = [&](const std::string& file) {
-    const auto s = boomsph::read_vtu(out + "/" + file);
-    const auto &phase = s.scalars.at("phase"), &kind = s.scalars.at("kind"), &mass = s.scalars.at("mass"),
-               &rho = s.scalars.at("rho");
-    double vol = 0, vy = 0;
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (kind[i] != 0 || phase[i] != 1) continue;
-      vol += mass[i] / rho[i];
-      vy += mass[i] / rho[i] * s.y[i];
-    }
-    return vol > 0 ? vy / vol : std::nan("");
-  };
+  auto centroid = [&](const std::string& file) { return oil_extent(boomsph::read_vtu(out + "/" + file)).centroid_y; };
   const double y0 = centroid(snaps.front().second), y1 = centroid(snaps.back().second);
   std::printf("[ blob     ] dx = %.3f: oil centroid %.3f m at t = %.1f s, %.3f m at t = %.1f s (rise %+.3f m)\n", dx, y0,
               snaps.front().first, y1, snaps.back().first, y1 - y0);
