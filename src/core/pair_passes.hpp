@@ -13,9 +13,9 @@
 // position, velocity, mass, volume, density and phase; the force pass adds a second record of its
 // stresses and viscosity): one aligned load a neighbour and an in-register transpose, instead of a
 // gather a field. The wall-pressure pass, whose pairs are few (the fluid next to walls), builds no
-// record: it gathers the positions. On AVX-512 the neighbours' share of the density pass is transposed back and
-// added with one vector read-modify-write a neighbour; the force pass adds a neighbour's (ax, ay)
-// with one 128-bit read-modify-write (SSE4 and up).
+// record: it gathers the positions. On AVX-512 the neighbours' share of the density pass is
+// transposed back and added with one vector read-modify-write a neighbour; the force pass adds a
+// neighbour's (ax, ay) with one 128-bit read-modify-write (SSE4 and up).
 //
 // It is vectorised with Google Highway, compiled for several instruction sets (AVX-512, AVX2,
 // SSE4 and the one-lane scalar target) and chosen at run time (pair_simd_target names it); a

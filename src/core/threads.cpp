@@ -65,7 +65,7 @@ void ThreadGovernor::record(double dt) {
       if (counter_ > kWindow) {
         // keep the new count if it was clearly faster (5%), else go back and look again later
         if (sum_other_ < 0.95 * sum_current_) {
-          wait_ = 1000;  // a switch stands for a while (a busy core stays busy for seconds)
+          wait_ = kWaitAfterSwitch;
         } else {
           use(other_);
           wait_ = std::min(wait_ * 2, 12800L);

@@ -6,8 +6,9 @@
 // T threads can be much slower than fewer. Now and then the governor times a few steps with one
 // thread less (or, after it dropped one, with one more) and keeps the faster; when the choice
 // stands it waits twice as long before it looks again, so on a quiet machine it costs well under
-// a percent, and after a switch it waits 1000 steps (a busy core stays busy for seconds). A look at a count that is clearly slower (by a fifth, over at least 5 steps) ends early,
-// so that a look costs a few slow steps, not a whole window: a busy core makes two threads
+// a percent, and after a switch it waits kWaitAfterSwitch steps (a busy core stays busy for
+// seconds). A look at a count that is clearly slower (by a fifth, over at least 5 steps) ends
+// early, so that a look costs a few slow steps, not a whole window: a busy core makes two threads
 // slower than one, and on a quiet machine one thread is slower than two.
 #include <chrono>
 
@@ -28,6 +29,8 @@ public:
   /// A look ends early once this many steps of the other count took kGiveUp times the current's.
   static constexpr long kGiveUpSteps = 5;
   static constexpr double kGiveUp = 1.2;
+  /// Steps before the first look back after a switch to the other count.
+  static constexpr long kWaitAfterSwitch = 1000;
 
 private:
   enum class Phase { Start, Settled, TimeCurrent, TimeOther };
