@@ -55,8 +55,11 @@ struct Model {
   // a fixed repulsion between two phases, in Pa (0: off): the pressure term with this constant in
   // place of the pair's pressures, across an interface only (terms::interface_repulsion)
   double interface_pressure = 0.0;
-  // the fluid-wall repulsion's range r0 in units of dx (0: off; terms::wall_repulsion)
+  // the fluid-wall repulsion's range r0 in units of dx (0: off; terms::wall_repulsion): from the
+  // walls (Kind::Wall: the flume's walls, the flap, the inlet's walls), and from the floating
+  // bodies' particles (Kind::Body)
   double wall_repulsion = 0.0;
+  double body_repulsion = 0.0;
   bool hydrostatic_init = true;
   bool kernel_correction = true;   // corrected kernel gradient in the pressure term (Bonet & Lok)
   Vec2 body_force{0.0, 0.0};       // extra uniform acceleration (Poiseuille driving force)

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <tuple>
 #include <type_traits>
 #include <vector>
 
@@ -55,10 +56,11 @@ struct ForceArgs {
   Frame fr;
   const T *vx, *vy, *m, *V, *rho, *inv_rho, *p, *ph, *mu, *mu_wall, *qxx, *qxy, *qyy, *tr, *rxx, *rxy, *ryy;
   const T *gvx, *gvy;        // solids: ghost velocity
+  const T* rep_r0sq;         // solids: the repulsion's range squared (terms::wall_repulsion)
   const T *cxx, *cxy, *cyy;  // the correction matrix L
   double *axy, *fx, *fy;  // axy: the fluid's pair acceleration, (ax, ay) a particle
   double cp, p_i, ach, gvx_g, gvy_g;
-  double rep_D, rep_r0sq;  // the fluid-wall repulsion (terms::wall_repulsion): D, r0^2
+  double rep_D, rep_tiny;  // the fluid-wall repulsion (terms::wall_repulsion): D, r^2 floor
   bool colagrossi, harmonic, difference, repulsion, av, no_slip, hydro_wall, extrapolated, wall_rep;
 };
 
@@ -829,9 +831,9 @@ struct ForceV {
       acc.y = hn::Sub(acc.y, hn::Mul(hn::Mul(hn::Mul(A.rho, Vw), pi), g.gy));
     }
     if (q.wall_rep) {
-      const V r0sq = C(d, q.rep_r0sq);
+      const V r0sq = gather(q.rep_r0sq, g);
       const V k = terms::wall_repulsion(hn::And(g.in, hn::Lt(g.r2, r0sq)), C(d, q.rep_D), r0sq, g.r2,
-                                        C(d, 1e-6 * q.rep_r0sq), z);
+                                        C(d, q.rep_tiny), z);
       acc.x = hn::Add(acc.x, hn::Mul(k, g.rx));
       acc.y = hn::Add(acc.y, hn::Mul(k, g.ry));
     }
@@ -1077,7 +1079,8 @@ const double* record1(System& S, bool kgc, bool sps) {
 
 // the slots of the float copies
 enum Slot : int { kVx, kVy, kM, kV, kRho, kPh, kInvRho, kP, kMu, kMuWall, kQxx, kQxy, kQyy, kTr, kRxx, kRxy, kRyy,
-                  kGvx, kGvy, kCxx, kCxy, kCyy, kGrx, kGry, kSlots };
+                  kGvx, kGvy, kCxx, kCxy, kCyy, kGrx, kGry, kRep, kSlots };
+static_assert(kSlots <= std::tuple_size_v<decltype(Scratch::single)>, "a slot per float copy");
 
 template <class T>
 detail::DensityArgs<T> density_args(System& S, const DensityFlags& f) {
@@ -1132,9 +1135,10 @@ detail::ForceArgs<T> force_args(System& S, const detail::DensityArgs<T>* reuse =
   q.difference = m.interface_term == Model::InterfaceTerm::Difference;
   q.repulsion = m.interface_pressure > 0;
   q.p_i = m.interface_pressure;
-  q.wall_rep = m.wall_repulsion > 0;
+  q.wall_rep = m.wall_repulsion > 0 || m.body_repulsion > 0;
+  if (q.wall_rep) q.rep_r0sq = in.of(Q.rep_r0sq, kRep);
   q.rep_D = S.c0 * S.c0 / 20.0;
-  q.rep_r0sq = (m.wall_repulsion * m.dx) * (m.wall_repulsion * m.dx);
+  q.rep_tiny = 1e-6 * m.dx * m.dx * 0.01;  // (r0 = 0.1 dx) squared, times 1e-6: coincident particles
   q.av = m.artificial_viscosity > 0;
   q.no_slip = m.wall_no_slip;
   q.hydro_wall = m.wall_pressure == Model::WallPressure::MirrorHydrostatic;

@@ -24,6 +24,7 @@ namespace boomsph {
 
 namespace {
 constexpr std::uint8_t kFluid = static_cast<std::uint8_t>(Kind::Fluid);
+constexpr std::uint8_t kWall = static_cast<std::uint8_t>(Kind::Wall);
 constexpr std::uint8_t kBody = static_cast<std::uint8_t>(Kind::Body);
 }  // namespace
 
@@ -127,6 +128,10 @@ void prepare_forces(System& S) {
   for (auto* v : {&Q.rxx, &Q.rxy, &Q.ryy}) v->resize(sps ? n : 0);
   P.ax.resize(n), P.ay.resize(n), P.fx.resize(n), P.fy.resize(n);
   Q.axy.resize(2 * n);
+  // the repulsion's range at each solid particle (terms::wall_repulsion), by its kind
+  const bool rep = m.wall_repulsion > 0 || m.body_repulsion > 0;
+  const double r0w = m.wall_repulsion * m.dx, r0b = m.body_repulsion * m.dx;
+  Q.rep_r0sq.resize(rep ? n : 0);
   double* axy = Q.axy.data();
   const double* MU = S.mu.data();
 #pragma omp parallel for schedule(static)
@@ -154,6 +159,7 @@ void prepare_forces(System& S) {
       Q.rxy[i] = fluid ? P.rxy[i] * inv : 0.0;
       Q.ryy[i] = fluid ? P.ryy[i] * inv : 0.0;
     }
+    if (rep) Q.rep_r0sq[i] = P.kind[i] == kWall ? r0w * r0w : P.kind[i] == kBody ? r0b * r0b : 0.0;
     axy[2 * i] = axy[2 * i + 1] = P.fx[i] = P.fy[i] = 0;
   }
 }

@@ -32,6 +32,7 @@ struct Scratch {
   std::vector<double> mu, mu_wall;    // the phase's dynamic viscosity; with the eddy viscosity, at walls
   std::vector<double> rxx, rxy, ryy;  // the Reynolds stress over rho, R / rho
   std::vector<double> grx, gry;       // at a solid particle: gravity minus its acceleration
+  std::vector<double> rep_r0sq;       // at a solid particle: its repulsion range squared (0: none)
   // strain rate per particle (for Smagorinsky): du/dx, (du/dy + dv/dx)/2, dv/dy
   std::vector<double> sxx, sxy, syy;
   std::vector<std::uint32_t> order;   // the cell sort's permutation
@@ -41,7 +42,7 @@ struct Scratch {
   // the pair passes' neighbour records (pair_passes.cpp): 8 doubles a particle, 64-byte aligned
   // within the vector
   std::vector<double> rec0, rec1;
-  std::array<std::vector<float>, 24> single;  // single-precision copies of a pass's inputs (mixed precision)
+  std::array<std::vector<float>, 25> single;  // single-precision copies of a pass's inputs (mixed precision)
 };
 
 /// v's elements from its first 64-byte boundary on (v is sized for 8 doubles more than it holds).

@@ -456,6 +456,7 @@ void read_physics(Section& top, Case& c) {
   c.interface_cp = s.in_range("interface_cp", 0.2, 0.0, 10.0);
   c.interface_pressure = s.in_range("interface_pressure", 0.0, 0.0, 1.0e6);
   c.wall_repulsion = s.in_range("wall_repulsion", 0.0, 0.0, 1.0);
+  c.body_repulsion = s.in_range("body_repulsion", 0.0, 0.0, 1.0);
   c.smagorinsky_cs = s.in_range("smagorinsky_cs", 0.12, 0.0, 1.0);
   c.yoshizawa_ci = s.in_range("yoshizawa_ci", 0.0066, 0.0, 1.0);
   c.delta_sph = s.in_range("delta_sph", 0.0, 0.0, 1.0);

@@ -301,6 +301,7 @@ std::string parameters_html(const Case& c, const json& summary) {
   s += row("Interface C<sub>p</sub>", num(c.interface_cp));
   if (c.interface_pressure > 0) s += row("Interface repulsion P<sub>I</sub>", num(c.interface_pressure) + " Pa");
   if (c.wall_repulsion > 0) s += row("Wall repulsion r<sub>0</sub>", num(c.wall_repulsion) + " dx");
+  if (c.body_repulsion > 0) s += row("Body repulsion r<sub>0</sub>", num(c.body_repulsion) + " dx");
   s += row("Smagorinsky C<sub>s</sub>", c.smagorinsky_cs > 0 ? num(c.smagorinsky_cs) : "off");
   s += row("δ-SPH", c.delta_sph > 0 ? num(c.delta_sph) : "off");
   if (c.flume.enabled)

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -123,7 +124,8 @@ public:
 
 // fluid of two phases in a box of walls, with a body in it, in a disordered state
 std::unique_ptr<System> disordered_tank(Model::PressureForm form, Model::InterfaceTerm term, bool harmonic, bool av,
-                                        double interface_pressure = 0.0) {
+                                        double interface_pressure = 0.0, double wall_repulsion = 0.0,
+                                        double body_repulsion = 0.0) {
   const double dx = 0.01;
   Model m = testing::water_model(dx);
   m.phases.push_back({"oil", 850.0, 3e-2, PhaseRole::Oil});
@@ -132,6 +134,8 @@ std::unique_ptr<System> disordered_tank(Model::PressureForm form, Model::Interfa
   m.interface_viscosity = harmonic ? Model::InterfaceViscosity::Harmonic : Model::InterfaceViscosity::Sum;
   m.artificial_viscosity = av ? 0.1 : 0.0;
   m.interface_pressure = interface_pressure;
+  m.wall_repulsion = wall_repulsion;
+  m.body_repulsion = body_repulsion;
   m.smagorinsky_cs = 0.12;
   Particles P = testing::lattice(24, 20, dx, true);
   std::mt19937 rng(5);
@@ -188,6 +192,43 @@ TEST(Passes, PairForcesConserveMomentum) {
         auto S = disordered_tank(form, term, harmonic, harmonic, harmonic ? 30.0 : 0.0);
         expect_momentum_conserved(*S);
       }
+}
+
+// the sums of the reactions on the walls' particles and on the body's, (x, y) each
+std::array<double, 4> solid_reactions(System& S) {
+  neighbour_search(S);
+  density_rates(S);
+  update_pressure(S);
+  update_turbulence(S);
+  wall_pressures(S);
+  compute_rates(S);
+  std::array<double, 4> f{};
+  for (std::size_t i = 0; i < S.P.size(); ++i) {
+    if (S.P.is_fluid(i)) continue;
+    const std::size_t k = S.P.kind[i] == static_cast<std::uint8_t>(Kind::Body) ? 2 : 0;
+    f[k] += S.P.fx[i], f[k + 1] += S.P.fy[i];
+  }
+  return f;
+}
+
+TEST(Passes, RepulsionActsFromTheSolidsItIsSetFor) {
+  // physics.wall_repulsion acts from the walls only, physics.body_repulsion from the bodies only:
+  // the fluid in the disordered tank comes within 0.95 dx of both (0.8 dx of the walls, into the body)
+  const auto tank = [](double w, double b) {
+    auto S = disordered_tank(Model::PressureForm::Paper, Model::InterfaceTerm::Paper, false, false, 0.0, w, b);
+    return solid_reactions(*S);
+  };
+  const auto off = tank(0, 0), walls = tank(0.95, 0), bodies = tank(0, 0.95), both = tank(0.95, 0.95);
+  // the other kind's reactions are the same bits as with no repulsion
+  EXPECT_EQ(walls[2], off[2]);
+  EXPECT_EQ(walls[3], off[3]);
+  EXPECT_EQ(bodies[0], off[0]);
+  EXPECT_EQ(bodies[1], off[1]);
+  // and its own kind's differ, by what they differ with both on
+  EXPECT_NE(walls[0], off[0]);
+  EXPECT_NE(bodies[2], off[2]);
+  EXPECT_EQ(both[0], walls[0]);
+  EXPECT_EQ(both[2], bodies[2]);
 }
 
 TEST(Passes, SameBitsWithAnyNumberOfThreads) {
