@@ -92,6 +92,7 @@ std::string csv_row(const Simulation& sim, const OilTracker& oil, Vec2 mean_forc
       double v = std::numeric_limits<double>::quiet_NaN();
       switch (g.type) {
         case GaugeDef::Type::Pressure: v = I.at(g.point[0], g.point[1], P.p); break;
+        case GaugeDef::Type::Velocity: v = I.at(g.point[0], g.point[1], P.vx); break;
         case GaugeDef::Type::Elevation: v = I.elevation(g.x); break;
         case GaugeDef::Type::Discharge: v = I.discharge(g.x, P.vx); break;
         case GaugeDef::Type::Front: {

@@ -527,12 +527,13 @@ int cmd_critical_stepped(const CriticalOpts& o, int threads_opt) {
   r.values = {sweep_value_text(o.lo)};
   fmt::print("    {}: {}\n", job.name, r.verdict_words());
   std::vector<StepResult> steps;
+  std::vector<std::string> gauge_names;  // the case's gauges, whose means each step row carries
   std::string note;
   try {
     std::vector<double> speeds;
     for (int k = 0; k < stairs.stairs(); ++k) speeds.push_back(stairs.stair_speed(k));
     const std::string csv = job.dir + "/timeseries.csv";
-    steps = reduce_steps(read_step_rows(read_file(csv), csv), speeds, o.hold, kStepReducedPart);
+    steps = reduce_steps(read_step_rows(read_file(csv), csv, &gauge_names), speeds, o.hold, kStepReducedPart);
   } catch (const std::exception& e) {
     note = e.what();
   }
@@ -577,6 +578,8 @@ int cmd_critical_stepped(const CriticalOpts& o, int threads_opt) {
   json sj = json::array();
   for (std::size_t i = 0; i < reported; ++i) {
     const StepResult& s = steps[i];
+    json gj = json::object();
+    for (std::size_t k = 0; k < gauge_names.size() && k < s.gauges.size(); ++k) gj[gauge_names[k]] = num(s.gauges[k]);
     // the speed as the staircase's text gives it (0.6, not 0.6000000000000001)
     sj.push_back({{"speed", std::stod(sweep_value_text(s.speed))},
                   {"tow_force", num(s.tow_force)},
@@ -585,6 +588,7 @@ int cmd_critical_stepped(const CriticalOpts& o, int threads_opt) {
                   {"face_thickness", num(s.face_thickness)},
                   {"contained_volume", num(s.contained_volume)},
                   {"modes", s.modes},
+                  {"gauges", gj},
                   {"t_start", s.t_start},
                   {"t_end", s.t_end},
                   {"window_start", s.window_start},
@@ -865,7 +869,7 @@ void add_sweep_subcommands(CLI::App& app, int& threads) {
       "With --method stepped (a boom held in a current flume, --param current.speed; a towed boom's course is too short): "
       "first_loss_speed and gross_loss_speed, the lowest steps whose net loss rate (m^2/s per metre, over the last half "
       "of the hold) reaches failure.first_loss_rate and failure.gross_loss_rate, their Froude numbers, and steps (speed, "
-      "tow_force, loss_rate, head_thickness, face_thickness, contained_volume, modes), up to gross loss (the run goes on "
+      "tow_force, loss_rate, head_thickness, face_thickness, contained_volume, modes, gauges: each [[gauges]] mean), up to gross loss (the run goes on "
       "to --hi; the steps above gross loss are left out after it); the slick is not topped up, so contained_volume falls "
       "as it loses oil; DIR/stepped.png plots the loss rate and the tow force against the speed. See "
       "docs/critical-speed.md.");

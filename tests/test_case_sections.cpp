@@ -77,7 +77,7 @@ TEST(CaseSections, FirstErrorIsTold) {
   // every section is read before an unknown one is reported, and that before a missing fluid
   EXPECT_EQ(error_of("[nosuch]\nx = 1\n[resolution]\ndx = 0.1\n[[phases]]\nname = \"water\"\nrho0 = 1000.0\n"
                      "[time]\nend = 1.0\n[[gauges]]\nname = \"g\"\ntype = \"nope\"\n"),
-            "f.toml:12: key 'gauges[0].type': unknown gauge type 'nope' (pressure, elevation, front, discharge)");
+            "f.toml:12: key 'gauges[0].type': unknown gauge type 'nope' (pressure, velocity, elevation, front, discharge)");
   const std::string no_fluid = "[resolution]\ndx = 0.1\n[[phases]]\nname = \"water\"\nrho0 = 1000.0\n[time]\nend = 1.0\n";
   EXPECT_EQ(error_of(no_fluid + "[nosuch]\n"), "f.toml:8: unknown section [nosuch]");
   EXPECT_EQ(error_of(no_fluid), "f.toml: no fluid: add a [[fluid]] region or a [flume]");

@@ -79,3 +79,18 @@ TEST(Gauges, ElevationOfALattice) {
     EXPECT_NEAR(I.elevation(1.0), kDepth, 0.5 * dx) << "dx = " << dx;
   }
 }
+
+// The velocity gauge interpolates the x-velocity at its point (Interpolator::at with Shepard's
+// normalisation): in a shear flow u = y / D, away from the edges, within 1% (Shepard's form is exact
+// for a linear field only at the lattice's points of symmetry); within one dx of the free surface,
+// where the kernel's support is cut off, it reads low by less than the field's change over one dx.
+TEST(Gauges, VelocityOfAShearFlow) {
+  for (double dx : {0.04, 0.02}) {
+    const Lattice L = lattice(dx, [](double y) { return y / kDepth; });
+    const Interpolator I(L.x, L.y, L.v, L.use, Kernel(KernelType::NewCubic, 1.3 * dx));
+    EXPECT_NEAR(I.at(1.0, 0.25, L.u), 0.5, 0.005) << "dx = " << dx;
+    const double top = kDepth - dx, u = I.at(1.0, top, L.u);
+    EXPECT_LT(u, top / kDepth) << "dx = " << dx;
+    EXPECT_GT(u, (top - dx) / kDepth) << "dx = " << dx;
+  }
+}

@@ -1,6 +1,7 @@
 // The stepped-speed test's reduction (post/stepped.hpp) on rows made up here: each step over the
 // last part of its hold, the loss rate from the cumulative lost volume, the first-loss and
 // gross-loss steps, the time series' columns, the chart.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -116,6 +117,38 @@ TEST(Stepped, ReadsTheTimeSeriesColumnsByName) {
   }
   EXPECT_THROW(read_step_rows(head + "\n0,0,1\n", "short.csv"), IoError);
   EXPECT_THROW(read_step_rows(head + "\n0,0,x,0,0,0,0,0\n", "word.csv"), IoError);
+}
+
+// The gauges' columns (between t and step) are read by name, and each step carries their means
+// over its reduced part, NaN rows left out: here u_surface is 0.1 k + 0.01 i in stair k's row i of
+// 10 at 1 s, so over the last half (the rows from 5 s before the stair's last one: 4 to 9, row 6
+// NaN) 0.1 k + 0.066.
+TEST(Stepped, GaugeMeansOverTheReducedPart) {
+  std::string csv = std::string("t,u_surface,q_up,step,boom_fx_mean,current_target,oil_contained,") + kLossVolumeColumn +
+                    ",slick_head_thickness,slick_face_thickness\n";
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < 10; ++i) {
+      const double u = i == 6 ? std::nan("") : 0.1 * k + 0.01 * i;
+      csv += fmt::format("{},{},{},{},0,{},0.4,0,nan,nan\n", 10 * k + i, u, 2.0 + k, 10 * k + i, 0.3 + 0.05 * k);
+    }
+  std::vector<std::string> names;
+  const auto r = read_step_rows(csv, "ts.csv", &names);
+  ASSERT_EQ(names, (std::vector<std::string>{"u_surface", "q_up"}));
+  ASSERT_EQ(r.size(), 20u);
+  ASSERT_EQ(r[3].gauges.size(), 2u);
+  EXPECT_DOUBLE_EQ(r[3].gauges[0], 0.03);
+  const std::vector<StepResult> s = reduce_steps(r, {0.3, 0.35}, 10.0, 0.5);
+  ASSERT_EQ(s.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_EQ(s[k].gauges.size(), 2u);
+    EXPECT_NEAR(s[k].gauges[0], 0.1 * k + (0.04 + 0.05 + 0.07 + 0.08 + 0.09) / 5, 1e-12) << "step " << k;
+    EXPECT_DOUBLE_EQ(s[k].gauges[1], 2.0 + k);
+  }
+  // a series without gauges has none
+  EXPECT_TRUE(read_step_rows(csv.substr(0, 0) + "t,step,boom_fx_mean,current_target,oil_contained," + kLossVolumeColumn +
+                                 ",slick_head_thickness,slick_face_thickness\n0,0,0,0.3,0.4,0,nan,nan\n",
+                             "ts.csv", &names)[0].gauges.empty());
+  EXPECT_TRUE(names.empty());
 }
 
 // The modes of a step are those of the volume lost by mode over its reduced part: here, of the

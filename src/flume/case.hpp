@@ -40,9 +40,9 @@ struct WallDef {
 };
 
 struct GaugeDef {
-  enum class Type { Pressure, Elevation, Front, Discharge } type = Type::Pressure;
+  enum class Type { Pressure, Velocity, Elevation, Front, Discharge } type = Type::Pressure;
   std::string name;
-  Vec2 point{0, 0};  // pressure
+  Vec2 point{0, 0};  // pressure, velocity
   double x = 0;      // elevation, discharge
   int phase = 0;     // front
 };

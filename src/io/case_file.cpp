@@ -848,7 +848,7 @@ void read_current(Section& top, Case& c) {
   s.finish();
 }
 
-/// One [[gauges]] entry: a pressure, elevation, front or discharge gauge, its name not yet taken.
+/// One [[gauges]] entry: a pressure, velocity, elevation, front or discharge gauge, its name not yet taken.
 GaugeDef read_gauge(Section& s, const Case& c) {
   GaugeDef g;
   g.name = s.str_req("name");
@@ -857,8 +857,8 @@ GaugeDef read_gauge(Section& s, const Case& c) {
   for (const auto& o : c.gauges)
     if (o.name == g.name) s.fail("name", fmt::format("gauge '{}' defined twice", g.name));
   const std::string type = s.str_req("type");
-  if (type == "pressure") {
-    g.type = GaugeDef::Type::Pressure;
+  if (type == "pressure" || type == "velocity") {
+    g.type = type == "pressure" ? GaugeDef::Type::Pressure : GaugeDef::Type::Velocity;
     g.point = s.vec2_req("point");
   } else if (type == "elevation" || type == "discharge") {
     g.type = type == "elevation" ? GaugeDef::Type::Elevation : GaugeDef::Type::Discharge;
@@ -868,7 +868,7 @@ GaugeDef read_gauge(Section& s, const Case& c) {
     g.type = GaugeDef::Type::Front;
     g.phase = s.phase(c);
   } else {
-    s.fail("type", fmt::format("unknown gauge type '{}' (pressure, elevation, front, discharge)", type));
+    s.fail("type", fmt::format("unknown gauge type '{}' (pressure, velocity, elevation, front, discharge)", type));
   }
   s.finish();
   return g;

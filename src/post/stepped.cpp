@@ -58,7 +58,8 @@ std::string tick_text(double v) { return fmt::format("{:.4g}", v); }
 
 }  // namespace
 
-std::vector<StepRow> read_step_rows(const std::string& csv_text, const std::string& what) {
+std::vector<StepRow> read_step_rows(const std::string& csv_text, const std::string& what,
+                                    std::vector<std::string>* gauge_names) {
   std::stringstream in(csv_text);
   std::string line;
   if (!std::getline(in, line)) throw IoError(fmt::format("{}: empty, no header", what));
@@ -71,6 +72,10 @@ std::vector<StepRow> read_step_rows(const std::string& csv_text, const std::stri
   };
   const std::size_t ct = col("t"), cu = col("current_target"), cf = col("boom_fx_mean"), cl = col(kLossVolumeColumn),
                     ch = col("slick_head_thickness"), cs = col("slick_face_thickness"), cc = col("oil_contained");
+  // the gauges: the columns after t and before step (app/run.cpp's header)
+  const auto step_it = std::find(head.begin(), head.end(), "step");
+  const std::size_t cstep = step_it == head.end() ? ct + 1 : std::max(ct + 1, static_cast<std::size_t>(step_it - head.begin()));
+  if (gauge_names) gauge_names->assign(head.begin() + static_cast<std::ptrdiff_t>(ct + 1), head.begin() + static_cast<std::ptrdiff_t>(cstep));
   // the volume by mode, where the series has it
   std::vector<std::size_t> cm;
   for (int k = 0; k < kFailureModes; ++k) {
@@ -101,6 +106,7 @@ std::vector<StepRow> read_step_rows(const std::string& csv_text, const std::stri
     r.t = num(ct), r.target = num(cu), r.force = num(cf), r.lost = num(cl), r.head = num(ch), r.face = num(cs);
     r.contained = num(cc);
     for (std::size_t k : cm) r.lost_by_mode.push_back(num(k));
+    for (std::size_t k = ct + 1; k < cstep; ++k) r.gauges.push_back(num(k));
     rows.push_back(r);
   }
   return rows;
@@ -140,6 +146,12 @@ std::vector<StepResult> reduce_steps(const std::vector<StepRow>& rows, const std
     const double dt = w.back()->t - w.front()->t;
     s.loss_rate = dt > 0 ? (w.back()->lost - w.front()->lost) / dt : kNaN;
     s.contained_volume = at.back()->contained;
+    for (std::size_t k = 0; k < w.front()->gauges.size(); ++k) {
+      std::vector<double> g;
+      for (const StepRow* r : w)
+        if (k < r->gauges.size()) g.push_back(r->gauges[k]);
+      s.gauges.push_back(finite_mean(g));
+    }
     const std::vector<double>& m0 = w.front()->lost_by_mode;
     const std::vector<double>& m1 = w.back()->lost_by_mode;
     if (m0.size() == static_cast<std::size_t>(kFailureModes) && m1.size() == m0.size()) {

@@ -36,11 +36,15 @@ struct StepRow {
   double contained = 0;  // oil_contained (m^2 per metre)
   /// oil_lost_<mode>: the volume lost by each mode so far (FailureMode's order), when the series has them
   std::vector<double> lost_by_mode;
+  /// the case's gauges ([[gauges]]: the columns between t and step), in the header's order
+  std::vector<double> gauges;
 };
 
-/// The rows of a run's timeseries.csv (its text). Throws IoError naming `what` (the file) and the
-/// column when a column it needs is missing, or a row cannot be read.
-std::vector<StepRow> read_step_rows(const std::string& csv_text, const std::string& what);
+/// The rows of a run's timeseries.csv (its text); with `gauge_names`, the names of its gauge
+/// columns (StepRow::gauges) go there. Throws IoError naming `what` (the file) and the column when
+/// a column it needs is missing, or a row cannot be read.
+std::vector<StepRow> read_step_rows(const std::string& csv_text, const std::string& what,
+                                    std::vector<std::string>* gauge_names = nullptr);
 
 /// One step of the staircase, reduced.
 struct StepResult {
@@ -56,6 +60,8 @@ struct StepResult {
   /// The modes of the step's loss: those holding at least 10% of the volume lost by mode over the
   /// part reduced over (oil_lost_<mode>), largest first; none without loss.
   std::vector<std::string> modes;
+  /// each gauge's mean over the part reduced over (finite rows; StepRow::gauges' order)
+  std::vector<double> gauges;
 };
 
 /// The steps of a staircase from the run's rows: each speed in `speeds` (ascending) is the rows
