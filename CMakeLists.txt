@@ -146,6 +146,7 @@ if(BOOMSPH_VALIDATION AND NOT BOOMSPH_SANITIZE)
       Validation.AbsorberReflectionPaperLayer     # the paper's layer reflects Kr = 0.3-0.47
       Validation.SlickSpreadsAtTheLockReleaseSpeedTenPerThickness  # dx = 0.01: the front runs 17% slow
       Validation.SubmergedHeavyOilBlobRisesCoarse  # dx = 0.094: the heavy-oil blob sinks 0.8 m in 4 s
+      Current.SurfaceInFrontOfAHeldBoomRunsAtTheMean  # the surface in front of the boom stalls: 0.37 m/s against 0.5
     LONG
       Validation.AbsorberReflectionPeriod2p5s     # passes; 200 s of CPU
       Validation.HeavyOilPouredAsASlickFloatsFine  # dx = 0.047: about 2.5 minutes on one core

@@ -3,6 +3,7 @@
 // varies current.speed by bisection, by a ramp of the controller's target and by its staircase.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -188,4 +189,31 @@ TEST(Current, CriticalCurrentSpeedStepped) {
   EXPECT_TRUE(fs::exists(d + "/stepped.png"));
   fs::remove_all(d);
   fs::remove(cs);
+}
+
+// The stream a slick meets in the current flume (docs/validation.md, "The current flume"): with the
+// paper's boom held and no oil, 4.85 m in front of its face, the water 0.1 m under the still surface
+// runs at the section's mean speed to within 10% over t = 6-8 s (a barrier's disturbance of a
+// potential flow is 0.2% there; the same flume without the boom gives 0.497-0.515 m/s at every
+// depth). A known failure: the surface in front of the boom stalls (0.37 m/s at dx = 0.094).
+TEST(Current, SurfaceInFrontOfAHeldBoomRunsAtTheMean) {
+  const std::string dir = vt::temp_dir("boom-current");
+  ASSERT_EQ(vt::boomsph("--threads 2 run " + vt::source("cases/validation/boom-current.toml") + " --out " + dir +
+                        " --no-progress"),
+            0);
+  const vt::Csv c = vt::read_csv(dir + "/timeseries.csv");
+  const int ct = c.col("t"), cs = c.col("u_surface"), cm = c.col("u_mid"), cq = c.col("q_up");
+  ASSERT_GE(std::min({ct, cs, cm, cq}), 0) << "a gauge column is missing";
+  double s = 0, m = 0, q = 0;
+  int n = 0;
+  for (const auto& r : c.rows)
+    if (r[static_cast<std::size_t>(ct)] >= 6.0 - 1e-9) {
+      s += r[static_cast<std::size_t>(cs)], m += r[static_cast<std::size_t>(cm)], q += r[static_cast<std::size_t>(cq)];
+      ++n;
+    }
+  ASSERT_GT(n, 10);
+  const double depth = 2.5, mean = q / n / depth;
+  EXPECT_NEAR(mean, 0.5, 0.05) << "the section's mean speed";
+  EXPECT_NEAR(m / n, mean, 0.1 * mean) << "mid-depth";
+  EXPECT_NEAR(s / n, mean, 0.1 * mean) << "0.1 m under the surface: the stream the slick meets";
 }
