@@ -83,6 +83,8 @@ void step_position_verlet(System& S, double dt_cap) {
   }
   S.dt = limited_dt(S, dt_cap);
   const double dt = S.dt, hdt = 0.5 * S.dt;
+  // particle shifting (off by default), from the step's start, where the neighbour list is valid
+  timed(S.times.integration, [&] { shift_particles(S); });
   // first half: v+ = v + dt/2 a, x' = x + dt/2 v+ (fluid, then the bodies)
   timed(S.times.integration, [&] { kick_drift_fluid(S.P, hdt, hdt); });
   timed(S.times.bodies, [&] {

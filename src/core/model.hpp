@@ -60,6 +60,9 @@ struct Model {
   // bodies' particles (Kind::Body)
   double wall_repulsion = 0.0;
   double body_repulsion = 0.0;
+  // particle shifting's coefficient A (0: off; shift_particles): each step a fluid particle moves by
+  // -A h U_max dt grad C, its normal part left out near the free surface
+  double particle_shifting = 0.0;
   bool hydrostatic_init = true;
   bool kernel_correction = true;   // corrected kernel gradient in the pressure term (Bonet & Lok)
   Vec2 body_force{0.0, 0.0};       // extra uniform acceleration (Poiseuille driving force)

@@ -219,7 +219,7 @@ DensityFlags density_flags(const Model& m) {
   DensityFlags f;
   f.correction = m.kernel_correction;
   f.gradient = m.smagorinsky_cs > 0;
-  f.kernel_sum = m.free_surface_beta > 0;
+  f.kernel_sum = m.free_surface_beta > 0 || m.particle_shifting > 0;
   f.diffusion = m.delta_sph != 0.0;
   return f;
 }
@@ -375,6 +375,52 @@ void free_surface_rule(System& S) {
       P.rho[i] = S.rho0[static_cast<std::size_t>(P.phase[i])];
       if (P.two_level) P.rhom1[i] = P.rho[i];  // both time levels of the Verlet scheme
     }
+}
+
+void shift_particles(System& S) {
+  const Model& m = S.model();
+  if (!(m.particle_shifting > 0)) return;
+  Particles& P = S.P;
+  Scratch& Q = S.scratch;
+  const std::size_t n = P.size();
+  double v2max = 0;
+#pragma omp parallel for schedule(static) reduction(max : v2max)
+  for (std::size_t i = 0; i < n; ++i)
+    if (P.kind[i] == kFluid) v2max = std::max(v2max, P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i]);
+  const double D = m.particle_shifting * S.K.h * std::sqrt(v2max) * S.dt;
+  if (!(D > 0)) return;
+  const Kernel& K = S.K;
+  const double s2 = K.support() * K.support(), inv_wdx = 1.0 / K.W(m.dx);
+  Q.cgx.assign(2 * n, 0.0), Q.cgy.assign(2 * n, 0.0);
+  // G_a = sum_b V_b shifting_weight grad_a W_ab at 2a, N_a = sum_b V_b grad_a W_ab at 2a + 1; a fluid
+  // pair once, to both (grad_b W_ba = -grad_a W_ab)
+  double *gx = Q.cgx.data(), *gy = Q.cgy.data();
+  for (std::size_t a = 0; a < n; ++a) {
+    if (P.kind[a] != kFluid) continue;
+    const double va = P.mass[a] / P.rho[a];
+    for (const std::uint32_t* it = S.nlist.begin(a), *e = S.nlist.end(a), *mid = S.nlist.split(a); it != e; ++it) {
+      const std::size_t b = *it;
+      const double rx = S.grid.dx_image(P.x[a] - P.x[b]), ry = P.y[a] - P.y[b], r2 = rx * rx + ry * ry;
+      if (!(r2 < s2) || !(r2 > 0)) continue;
+      const double r = std::sqrt(r2);
+      const double F = K.dWdr(r) / r, f = F * terms::shifting_weight(K.W(r) * inv_wdx);
+      const double vb = P.mass[b] / P.rho[b];
+      gx[2 * a] += vb * f * rx, gy[2 * a] += vb * f * ry;
+      gx[2 * a + 1] += vb * F * rx, gy[2 * a + 1] += vb * F * ry;
+      if (it < mid) {
+        gx[2 * b] -= va * f * rx, gy[2 * b] -= va * f * ry;
+        gx[2 * b + 1] -= va * F * rx, gy[2 * b + 1] -= va * F * ry;
+      }
+    }
+  }
+  const double cap = 0.1 * m.dx;  // at most a tenth of the spacing a step
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    if (P.kind[a] != kFluid) continue;
+    const terms::V2<double> d =
+        terms::shifting_displacement(D, gx[2 * a], gy[2 * a], gx[2 * a + 1], gy[2 * a + 1], P.wsum[a], cap);
+    P.x[a] += d.x, P.y[a] += d.y;
+  }
 }
 
 double stable_dt(const System& S) {

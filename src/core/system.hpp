@@ -33,6 +33,7 @@ struct Scratch {
   std::vector<double> rxx, rxy, ryy;  // the Reynolds stress over rho, R / rho
   std::vector<double> grx, gry;       // at a solid particle: gravity minus its acceleration
   std::vector<double> rep_r0sq;       // at a solid particle: its repulsion range squared (0: none)
+  std::vector<double> cgx, cgy;       // particle shifting: the concentration's gradients, weighted and plain, 2 a particle
   // strain rate per particle (for Smagorinsky): du/dx, (du/dy + dv/dx)/2, dv/dy
   std::vector<double> sxx, sxy, syy;
   std::vector<std::uint32_t> order;   // the cell sort's permutation

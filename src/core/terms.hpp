@@ -57,4 +57,38 @@ inline Stress smagorinsky(double l, double ci, double sxx, double sxy, double sy
   return {2.0 / 3.0 * k - 2.0 * nut * sxx, -2.0 * nut * sxy, 2.0 / 3.0 * k - 2.0 * nut * syy, nut};
 }
 
+/// Particle shifting (physics.particle_shifting; Lind et al. 2012, with Sun et al. 2017's pair
+/// weight): the weight of a pair in the concentration gradient, 1 + 0.2 (W_ab / W(dx))^4, which
+/// pushes close pairs apart harder than the plain gradient does (it keeps them from clumping).
+inline double shifting_weight(double w_over_wdx) {
+  const double q = w_over_wdx * w_over_wdx;
+  return 1.0 + 0.2 * q * q;
+}
+
+/// The shift of a fluid particle, d = -D G, from its weighted concentration gradient G (sum_b V_b
+/// shifting_weight grad_a W_ab), the plain one N (sum_b V_b grad_a W_ab, which points into the
+/// fluid: minus the free surface's normal) and its kernel sum ws: inside the fluid
+/// (ws >= kShiftInside) the whole of it; near the free surface (kShiftNone <= ws < kShiftInside)
+/// its part along the surface only, the part along N taken out, so that the surface's particles
+/// are not pushed out of it; a particle with fewer neighbours (a splash) is not shifted. The
+/// shift's length is at most `cap`.
+inline constexpr double kShiftNone = 0.55, kShiftInside = 0.95;
+inline V2<double> shifting_displacement(double D, double gx, double gy, double nx, double ny, double ws, double cap) {
+  if (!(ws >= kShiftNone)) return {0.0, 0.0};
+  double dx = -D * gx, dy = -D * gy;
+  if (ws < kShiftInside) {
+    const double n2 = nx * nx + ny * ny;
+    if (n2 > 0) {
+      const double k = (dx * nx + dy * ny) / n2;
+      dx -= k * nx, dy -= k * ny;
+    }
+  }
+  const double l2 = dx * dx + dy * dy;
+  if (l2 > cap * cap) {
+    const double s = cap / std::sqrt(l2);
+    dx *= s, dy *= s;
+  }
+  return {dx, dy};
+}
+
 }  // namespace boomsph::terms

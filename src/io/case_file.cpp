@@ -457,6 +457,7 @@ void read_physics(Section& top, Case& c) {
   c.interface_pressure = s.in_range("interface_pressure", 0.0, 0.0, 1.0e6);
   c.wall_repulsion = s.in_range("wall_repulsion", 0.0, 0.0, 1.0);
   c.body_repulsion = s.in_range("body_repulsion", 0.0, 0.0, 1.0);
+  c.particle_shifting = s.in_range("particle_shifting", 0.0, 0.0, 10.0);
   c.smagorinsky_cs = s.in_range("smagorinsky_cs", 0.12, 0.0, 1.0);
   c.yoshizawa_ci = s.in_range("yoshizawa_ci", 0.0066, 0.0, 1.0);
   c.delta_sph = s.in_range("delta_sph", 0.0, 0.0, 1.0);
@@ -486,6 +487,8 @@ void read_time(Section& top, Case& c) {
   if (scheme == "position_verlet") c.scheme = Model::Scheme::PositionVerlet;
   else if (scheme == "verlet") c.scheme = Model::Scheme::Verlet;
   else s.fail("scheme", fmt::format("must be \"position_verlet\" or \"verlet\" (got \"{}\")", scheme));
+  if (c.scheme == Model::Scheme::Verlet && c.particle_shifting > 0)
+    s.fail("scheme", "physics.particle_shifting works with \"position_verlet\" only");
   c.verlet_steps = s.integer("verlet_steps", 40, 1, 1000000);
   if (c.dt_min > c.dt_max) s.fail("dt_min", fmt::format("must be <= time.dt_max (got {} > {})", c.dt_min, c.dt_max));
   if (c.t_end / c.output_interval > kMaxOutputs)

@@ -302,6 +302,7 @@ std::string parameters_html(const Case& c, const json& summary) {
   if (c.interface_pressure > 0) s += row("Interface repulsion P<sub>I</sub>", num(c.interface_pressure) + " Pa");
   if (c.wall_repulsion > 0) s += row("Wall repulsion r<sub>0</sub>", num(c.wall_repulsion) + " dx");
   if (c.body_repulsion > 0) s += row("Body repulsion r<sub>0</sub>", num(c.body_repulsion) + " dx");
+  if (c.particle_shifting > 0) s += row("Particle shifting A", num(c.particle_shifting));
   s += row("Smagorinsky C<sub>s</sub>", c.smagorinsky_cs > 0 ? num(c.smagorinsky_cs) : "off");
   s += row("δ-SPH", c.delta_sph > 0 ? num(c.delta_sph) : "off");
   if (c.flume.enabled)

@@ -13,6 +13,7 @@
 #include "core/passes.hpp"
 #include "core/rigid_body.hpp"
 #include "core/system.hpp"
+#include "core/terms.hpp"
 #include "core_util.hpp"
 
 namespace boomsph {
@@ -229,6 +230,40 @@ TEST(Passes, RepulsionActsFromTheSolidsItIsSetFor) {
   EXPECT_NE(bodies[2], off[2]);
   EXPECT_EQ(both[0], walls[0]);
   EXPECT_EQ(both[2], bodies[2]);
+}
+
+// Particle shifting (shift_particles): on a lattice in a box of walls, moving at 1 m/s (U_max), a
+// particle pushed 0.3 dx toward its right-hand neighbour is shifted back toward its site (-x, with
+// no y), an interior particle far from it and a particle of the free surface's row are not moved
+// (the lattice's gradient is zero inside; at the surface it is normal to it, and the normal part
+// is taken out there).
+TEST(Passes, ShiftingSpreadsAClumpAndLeavesALattice) {
+  const double dx = 0.01;
+  Model m = testing::water_model(dx);
+  m.particle_shifting = 4.0;
+  Particles P = testing::lattice(20, 20, dx, true);
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i)) P.vx[i] = 1.0;
+  const std::size_t clump = 10 * 20 + 10, far = 4 * 20 + 4, top = 19 * 20 + 15;  // row * 20 + column
+  P.x[clump] += 0.3 * dx;
+  auto S = testing::make_system(m, std::move(P), 0.3, 20.0);
+  neighbour_search(*S);
+  density_rates(*S);  // the kernel sums
+  S->dt = 1e-4;
+  const std::vector<double> x0 = S->P.x, y0 = S->P.y;
+  shift_particles(*S);
+  auto at = [&](std::size_t id) {
+    const auto it = std::find(S->P.id.begin(), S->P.id.end(), static_cast<std::int32_t>(id));
+    return static_cast<std::size_t>(it - S->P.id.begin());
+  };
+  const std::size_t c = at(clump), f = at(far), t = at(top);
+  const double D = 4.0 * S->K.h * 1.0 * 1e-4;  // A h U_max dt
+  EXPECT_LT(S->P.x[c] - x0[c], -1e-3 * D) << "the clumped particle is not shifted back";
+  EXPECT_NEAR(S->P.y[c] - y0[c], 0.0, 1e-12 * dx);
+  EXPECT_NEAR(S->P.x[f] - x0[f], 0.0, 1e-12 * dx);
+  EXPECT_NEAR(S->P.y[f] - y0[f], 0.0, 1e-12 * dx);
+  EXPECT_LT(S->P.wsum[t], terms::kShiftInside) << "the top row should count as near the surface";
+  EXPECT_NEAR(S->P.y[t] - y0[t], 0.0, 1e-12 * dx) << "a surface particle pushed out of the surface";
 }
 
 TEST(Passes, SameBitsWithAnyNumberOfThreads) {

@@ -164,6 +164,33 @@ TEST(Terms, WallRepulsionPushesOutWithinItsRangeOnly) {
   EXPECT_EQ(wall_repulsion(false, D, r0sq, 0.0, tiny, 0.0), 0.0);  // coincident and masked off: no NaN
 }
 
+TEST(Terms, ShiftingWeightsClosePairsMore) {
+  EXPECT_EQ(shifting_weight(0.0), 1.0);                // a pair at the support's edge: the plain gradient
+  EXPECT_DOUBLE_EQ(shifting_weight(1.0), 1.2);         // a pair one dx apart
+  EXPECT_DOUBLE_EQ(shifting_weight(2.0), 1.0 + 3.2);   // twice as close in W: (W/W(dx))^4 = 16
+}
+
+TEST(Terms, ShiftingDisplacementInsideAlongTheSurfaceAndNotInASplash) {
+  // G = (3, -4); the plain gradient N = (0, -2): the fluid below, the surface's normal +y
+  const double D = 1e-4, gx = 3.0, gy = -4.0, nx = 0.0, ny = -2.0, cap = 1.0;
+  // inside: the whole of -D G
+  terms::V2<double> d = shifting_displacement(D, gx, gy, nx, ny, 1.0, cap);
+  EXPECT_DOUBLE_EQ(d.x, -D * gx);
+  EXPECT_DOUBLE_EQ(d.y, -D * gy);
+  // near the surface: only the part along the surface, x
+  d = shifting_displacement(D, gx, gy, nx, ny, 0.8, cap);
+  EXPECT_DOUBLE_EQ(d.x, -D * gx);
+  EXPECT_NEAR(d.y, 0.0, 1e-18);
+  // a splash (few neighbours): none
+  d = shifting_displacement(D, gx, gy, nx, ny, 0.5, cap);
+  EXPECT_EQ(d.x, 0.0);
+  EXPECT_EQ(d.y, 0.0);
+  // the cap: |d| is at most cap, along -G
+  d = shifting_displacement(1.0, gx, gy, nx, ny, 1.0, 0.5);
+  EXPECT_NEAR(std::hypot(d.x, d.y), 0.5, 1e-15);
+  EXPECT_NEAR(d.x / d.y, gx / gy, 1e-12);
+}
+
 TEST(Terms, WallPressureAverageCarriesTheHydrostaticAndTheBodysAcceleration) {
   // fluid 0.1 m above the wall particle, p_f = 1000 Pa: the wall carries p_f + rho g 0.1
   const double g = -9.81;
