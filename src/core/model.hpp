@@ -55,9 +55,9 @@ struct Model {
   // a fixed repulsion between two phases, in Pa (0: off): the pressure term with this constant in
   // place of the pair's pressures, across an interface only (terms::interface_repulsion)
   double interface_pressure = 0.0;
-  // the fluid-wall repulsion's range r0 in units of dx (0: off; terms::wall_repulsion): from the
-  // walls (Kind::Wall: the flume's walls, the flap, the inlet's walls), and from the floating
-  // bodies' particles (Kind::Body)
+  // the fluid-solid repulsion's range r0 in units of dx (0: off; terms::wall_repulsion): from the
+  // walls' particles (Kind::Wall: the flume's walls, the flap, the inlet's walls), and apart from
+  // it from the floating bodies' particles (Kind::Body)
   double wall_repulsion = 0.0;
   double body_repulsion = 0.0;
   // particle shifting's coefficient A (0: off; shift_particles): each step a fluid particle moves by

@@ -1,6 +1,7 @@
 // The pair driver and the pair passes, vectorised with Google Highway (pair_passes.hpp).
 #include "core/pair_passes.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <tuple>
@@ -1138,7 +1139,10 @@ detail::ForceArgs<T> force_args(System& S, const detail::DensityArgs<T>* reuse =
   q.wall_rep = m.wall_repulsion > 0 || m.body_repulsion > 0;
   if (q.wall_rep) q.rep_r0sq = in.of(Q.rep_r0sq, kRep);
   q.rep_D = S.c0 * S.c0 / 20.0;
-  q.rep_tiny = 1e-6 * m.dx * m.dx * 0.01;  // (r0 = 0.1 dx) squared, times 1e-6: coincident particles
+  // 1e-6 of the smaller range squared: coincident particles
+  const double r0min = m.wall_repulsion > 0 && m.body_repulsion > 0 ? std::min(m.wall_repulsion, m.body_repulsion)
+                                                                     : std::max(m.wall_repulsion, m.body_repulsion);
+  q.rep_tiny = 1e-6 * (r0min * m.dx) * (r0min * m.dx);
   q.av = m.artificial_viscosity > 0;
   q.no_slip = m.wall_no_slip;
   q.hydro_wall = m.wall_pressure == Model::WallPressure::MirrorHydrostatic;

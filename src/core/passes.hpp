@@ -33,10 +33,9 @@ void free_surface_rule(System& S);
 /// Particle shifting (physics.particle_shifting = A; off at 0): each fluid particle a moves by
 /// terms::shifting_displacement of -A h U_max dt G_a, G_a = sum_b V_b (1 + 0.2 (W_ab/W(dx))^4)
 /// grad_a W_ab over all its neighbours (fluid and solid; without the weight, the surface's normal),
-/// U_max the fluid's largest speed and dt
-/// the step's (S.dt). Velocities and densities are not corrected. Serial over the neighbour list,
-/// so the same bits on any thread count; the list must be valid at the positions (the step's
-/// start).
+/// U_max the fluid's largest speed and dt the step's (S.dt). Velocities and densities are not
+/// corrected. Serial over the neighbour list, so the same bits on any thread count; the list must
+/// be valid at the positions (the step's start).
 void shift_particles(System& S);
 /// Smagorinsky eddy viscosity and Reynolds stress (7)-(9) from the strain rate of pass 1.
 void update_turbulence(System& S);

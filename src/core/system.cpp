@@ -77,7 +77,8 @@ std::size_t System::bytes() const {
          (s.sxx.capacity() + s.sxy.capacity() + s.syy.capacity()) * 8 + nlist.bytes() +
          (s.vol.capacity() + s.phase.capacity() + s.qxx.capacity() + s.qxy.capacity() + s.qyy.capacity() +
           s.tr.capacity() + s.inv_rho.capacity() + s.mu.capacity() + s.mu_wall.capacity() + s.rxx.capacity() +
-          s.rxy.capacity() + s.ryy.capacity() + s.grx.capacity() + s.gry.capacity() + s.rep_r0sq.capacity() + s.cgx.capacity() + s.cgy.capacity() + s.wnum.capacity() +
+          s.rxy.capacity() + s.ryy.capacity() + s.grx.capacity() + s.gry.capacity() + s.rep_r0sq.capacity() +
+          s.cgx.capacity() + s.cgy.capacity() + s.wnum.capacity() +
           s.wden.capacity() + s.wux.capacity() + s.wuy.capacity() + s.acc.capacity() + s.axy.capacity()) * 8 +
          [&] {
            std::size_t b = 0;

@@ -165,13 +165,18 @@ std::unique_ptr<System> disordered_tank(Model::PressureForm form, Model::Interfa
   return S;
 }
 
-void expect_momentum_conserved(System& S) {
+// the rates of the state as it stands, from the neighbour search on: the passes a step begins with
+void all_rates(System& S) {
   neighbour_search(S);
   density_rates(S);
   update_pressure(S);
   update_turbulence(S);
   wall_pressures(S);
-  compute_rates(S);  // gravity is zero: the accelerations are the pair forces alone
+  compute_rates(S);
+}
+
+void expect_momentum_conserved(System& S) {
+  all_rates(S);  // gravity is zero: the accelerations are the pair forces alone
   double px = 0, py = 0, scale = 0;
   for (std::size_t i = 0; i < S.P.size(); ++i) {
     if (S.P.is_fluid(i)) {
@@ -197,12 +202,7 @@ TEST(Passes, PairForcesConserveMomentum) {
 
 // the sums of the reactions on the walls' particles and on the body's, (x, y) each
 std::array<double, 4> solid_reactions(System& S) {
-  neighbour_search(S);
-  density_rates(S);
-  update_pressure(S);
-  update_turbulence(S);
-  wall_pressures(S);
-  compute_rates(S);
+  all_rates(S);
   std::array<double, 4> f{};
   for (std::size_t i = 0; i < S.P.size(); ++i) {
     if (S.P.is_fluid(i)) continue;
@@ -270,12 +270,7 @@ TEST(Passes, SameBitsWithAnyNumberOfThreads) {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
     auto S = disordered_tank(Model::PressureForm::Paper, Model::InterfaceTerm::Paper, false, false);
-    neighbour_search(*S);
-    density_rates(*S);
-    update_pressure(*S);
-    update_turbulence(*S);
-    wall_pressures(*S);
-    compute_rates(*S);
+    all_rates(*S);
     std::vector<double> v = S->P.ax;
     v.insert(v.end(), S->P.ay.begin(), S->P.ay.end());
     v.insert(v.end(), S->P.drho.begin(), S->P.drho.end());
