@@ -20,9 +20,28 @@ namespace vt {
 inline std::string source(const std::string& rel) { return tu::source(rel); }
 inline std::string temp_dir(const std::string& name) { return tu::scratch("boomsph-test-", name); }
 
-/// Run `boomsph <args>`; returns the exit status.
+/// The extra `--set` overrides for every `run` and `critical` the validation tests start, from the
+/// environment variable BOOMSPH_TEST_SET (space-separated `section.key=value`; unset: none), to
+/// measure the suite under another setting, e.g. `BOOMSPH_TEST_SET="time.cfl=0.3" ctest -L slow`
+/// (docs/performance.md, "The largest CFL"). They come after the test's own options, so they win.
+inline std::string extra_sets(const std::string& args) {
+  const char* env = std::getenv("BOOMSPH_TEST_SET");
+  if (env == nullptr) return "";
+  std::istringstream in(" " + args + " ");
+  std::string word;
+  bool runs = false;
+  while (in >> word)
+    if (word == "run" || word == "critical") runs = true;
+  if (!runs) return "";  // resume keeps its checkpoint's case
+  std::string out;
+  std::istringstream sets(env);
+  while (sets >> word) out += " --set " + word;
+  return out;
+}
+
+/// Run `boomsph <args>` (with extra_sets); returns the exit status.
 inline int boomsph(const std::string& args) {
-  const std::string cmd = std::string(BOOMSPH_EXE) + " " + args + " > /dev/null 2>&1";
+  const std::string cmd = std::string(BOOMSPH_EXE) + " " + args + extra_sets(args) + " > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 255;
 }
