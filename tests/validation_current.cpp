@@ -167,8 +167,11 @@ TEST(Current, CriticalCurrentSpeedStepped) {
     EXPECT_NEAR(st["t_end"].get<double>(), 0.5 + static_cast<double>(k + 1), 0.11);
     EXPECT_TRUE(st["complete"].get<bool>());
     EXPECT_TRUE(st["modes"].is_array());
+    // the net rate: oil that crosses back is subtracted, so a step that loses nothing has a rate of
+    // zero to the rounding of the cumulative sums (-3.5e-13 m^2/s seen at time.cfl = 0.25), not
+    // below a millionth of first loss
     const double rate = st["loss_rate"].get<double>();
-    EXPECT_GE(rate, 0.0);
+    EXPECT_GE(rate, -1e-9);
     if (first < 0 && rate >= first_rate) first = static_cast<int>(k);
     if (gross < 0 && rate >= gross_rate) gross = static_cast<int>(k);
     EXPECT_LE(st["contained_volume"].get<double>(), contained + 1e-12) << "the slick is not topped up";
