@@ -79,6 +79,7 @@ const std::map<std::string, std::string> kExpected = {
     {"gauge_phase_undefined", "gauges[0].phase"},
     {"gravity_three_components", "physics.gravity"},
     {"h_over_dx_out_of_range", "resolution.h_over_dx"},
+    {"jitter_out_of_range", "resolution.jitter"},
     {"huge_float_layers", "walls[0].layers"},
     {"huge_gravity", "physics.gravity"},
     {"inf_end", "time.end"},

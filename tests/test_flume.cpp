@@ -145,6 +145,41 @@ wall_height = 2.0
   }
 }
 
+// resolution.jitter moves every fluid particle, and no solid one, by up to jitter * dx in x and
+// in y from its lattice site; the same seed gives the same start, another seed another one, and
+// jitter = 0 (the default) the lattice itself.
+TEST(Flume, JitterPerturbsTheFluidWithinItsAmplitude) {
+  const Simulation lattice(small_flume());
+  const Simulation a(small_flume({"resolution.jitter=0.01", "resolution.seed=3"}));
+  const Simulation b(small_flume({"resolution.jitter=0.01", "resolution.seed=3"}));
+  const Simulation c(small_flume({"resolution.jitter=0.01", "resolution.seed=4"}));
+  const Particles &L = lattice.particles(), &A = a.particles(), &B = b.particles(), &C = c.particles();
+  ASSERT_EQ(A.size(), L.size());
+  ASSERT_EQ(C.size(), L.size());
+  const double amp = 0.01 * 0.05;
+  double largest = 0;
+  std::size_t moved = 0, fluid = 0, differ = 0;
+  for (std::size_t i = 0; i < L.size(); ++i) {
+    const double dxi = A.x[i] - L.x[i], dyi = A.y[i] - L.y[i];
+    if (!L.is_fluid(i)) {
+      EXPECT_EQ(dxi, 0.0) << "solid particle " << i;
+      EXPECT_EQ(dyi, 0.0) << "solid particle " << i;
+      continue;
+    }
+    ++fluid;
+    largest = std::max({largest, std::abs(dxi), std::abs(dyi)});
+    moved += dxi != 0 && dyi != 0;
+    differ += C.x[i] != A.x[i] || C.y[i] != A.y[i];
+    EXPECT_EQ(A.x[i], B.x[i]);
+    EXPECT_EQ(A.y[i], B.y[i]);
+  }
+  ASSERT_GT(fluid, 100u);
+  EXPECT_LE(largest, amp);
+  EXPECT_GT(largest, 0.9 * amp) << "the offsets fill the interval";
+  EXPECT_EQ(moved, fluid);
+  EXPECT_EQ(differ, fluid) << "another seed moves every particle elsewhere";
+}
+
 // The inlet releases all it should where flume.depth is not a whole number of spacings: the
 // water is filled to the nearest whole cell, here 13 rows of 0.05 m for a depth of 0.63 m, so its
 // top lies 0.02 m above flume.depth; rows made half a spacing above flume.depth would overlap the

@@ -4,6 +4,7 @@
 // file (docs/case-format.md); nothing here reads or writes files.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -166,6 +167,10 @@ struct CurrentDef {
 struct Case : Model {
   std::string file;  // path of the case file
   std::string name, description;
+
+  // resolution (beside Model's dx and h_over_dx): the start's perturbation
+  double jitter = 0.0;        // resolution.jitter: each fluid particle moved by up to this times dx
+  std::int64_t jitter_seed = 1;  // resolution.seed: which perturbation
 
   // time
   double t_end = 1.0;

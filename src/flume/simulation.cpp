@@ -250,6 +250,30 @@ void remove_overlaps(Particles& P, std::size_t first_solid, double dx) {
   P.remove_if(drop);
 }
 
+/// resolution.jitter (docs/case-format.md): every fluid particle moved from its lattice site by
+/// up to `amplitude` in x and in y, each offset uniform and drawn from (seed, the particle's index)
+/// alone, so that a perturbed start is the same on any machine and thread count, and a different
+/// seed is another member of an ensemble of runs.
+void jitter_fluid(Particles& P, double amplitude, std::int64_t seed) {
+  if (!(amplitude > 0)) return;
+  // splitmix64: a well-mixed 64-bit value from a counter
+  auto mix = [](std::uint64_t z) {
+    z += 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
+  auto uniform = [&](std::uint64_t k) {  // in [-1, 1)
+    return static_cast<double>(mix(k) >> 11) * 0x1.0p-52 - 1.0;
+  };
+  const std::uint64_t base = mix(static_cast<std::uint64_t>(seed));
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i)) {
+      P.x[i] += amplitude * uniform(base ^ (2 * static_cast<std::uint64_t>(i)));
+      P.y[i] += amplitude * uniform(base ^ (2 * static_cast<std::uint64_t>(i) + 1));
+    }
+}
+
 /// c = 10 max(sqrt(2 g H), largest imposed speed) unless physics.sound_speed is set
 /// (docs/model.md §2).
 double choose_sound_speed(const Case& c, const Particles& P) {
@@ -416,6 +440,7 @@ Simulation::Simulation(const Case& c) : case_(c), oil_x_source_min_(oil_source_x
       if (P.is_fluid(i)) ymax = std::max(ymax, P.y[i]);
     return ymax + 0.5 * dx;
   }();
+  jitter_fluid(P, case_.jitter * dx, case_.jitter_seed);
   hydrostatic_init(case_, P, c0, still_level_);
   const Box domain = domain_of(case_, P, 2.0 * case_.h());
   try {

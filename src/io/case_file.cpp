@@ -345,7 +345,7 @@ void read_case_info(Section& top, Case& c) {
   s.finish();
 }
 
-/// [resolution] (required): dx and h_over_dx.
+/// [resolution] (required): dx and h_over_dx; the start's perturbation (jitter, seed).
 void read_resolution(Section& top, Case& c) {
   Section s = top.sub("resolution");
   if (!s.present()) top.fail_section("missing section [resolution] (it needs dx)");
@@ -353,6 +353,8 @@ void read_resolution(Section& top, Case& c) {
   if (!(c.dx > 0)) s.fail("dx", fmt::format("must be > 0 (got {})", c.dx));
   if (c.dx < 1e-6) s.fail("dx", fmt::format("must be >= 1e-6 m (got {})", c.dx));
   c.h_over_dx = s.in_range("h_over_dx", 1.3, 0.8, 3.0);
+  c.jitter = s.in_range("jitter", 0.0, 0.0, 0.1);
+  c.jitter_seed = s.integer("seed", 1, 0, 2147483647);
   s.finish();
 }
 
