@@ -4,6 +4,7 @@ results under results/, and rebuild the table of verdicts over the spacings from
 
     /usr/bin/python3 scripts/campaign.py collect RUNS_DIR results/CAMPAIGN
     /usr/bin/python3 scripts/campaign.py table results/CAMPAIGN
+    /usr/bin/python3 scripts/campaign.py spread FOLDER FOLDER [...]
 
 `collect` reads a `boomsph paper` output folder (paper.json and one folder a run) and copies its
 paper.json and each finished run's summary.json and timeseries.csv to
@@ -21,6 +22,12 @@ whether the finest
 spacing agrees with the paper and whether the verdict is settled. A verdict is settled when the
 two finest spacings agree on it and their mean loss rates lie within 20% of each other, or both
 lie below failure.first_loss_rate.
+
+`spread` reads several `boomsph paper` folders (or collected <dx> folders) of one model and one
+spacing that differ only in a perturbation (`resolution.seed`, `time.cfl`) and prints, a row a
+run, how many of them failed, the range of the first-loss time, of the mean net loss rate and
+of the escaped share, and the runs that gave no result: one run's answer is one draw from that
+spread (docs/paper.md, "One run per spacing is not enough").
 """
 import csv
 import json
@@ -184,10 +191,68 @@ def table(camp):
           " (from the end of the transient where there was none) to the end of the run (m²/s per metre).")
 
 
+def spread(folders):
+    papers = [(f, load(os.path.join(f, "paper.json"))) for f in folders]
+    models = {p["model"] for _, p in papers}
+    if len(models) != 1:
+        fail(f"the folders hold different models ({sorted(models)})")
+    dxs = set()
+    for f, p in papers:
+        for r in p["runs"]:
+            sp = os.path.join(f, r["name"], "summary.json")
+            if os.path.exists(sp):
+                dxs.add(round(load(sp)["dx"], 6))
+    if len(dxs) > 1:
+        fail(f"the folders' runs differ in dx ({sorted(dxs)}): spread compares one spacing")
+    names = []
+    for _, p in papers:
+        names += [r["name"] for r in p["runs"] if r["name"] not in names]
+    outcome = {}
+    for _, p in papers:
+        for r in p["runs"]:
+            outcome.setdefault(r["name"], r["paper_outcome"])
+    print(f"the {models.pop()} model at dx = {', '.join(dx_label(d) for d in sorted(dxs)) or '?'}, "
+          f"{len(papers)} folders: " + "; ".join(f"{f}: {', '.join(p['overrides']) or 'none'}" for f, p in papers) + "\n")
+    print("| run | the paper | failed (of those with a verdict) | first loss (s) | mean net loss rate (m²/s) | escaped | no result |")
+    print("|---|---|---|---|---|---|---|")
+
+    def rng(vals, fmt):
+        vals = [v for v in vals if v is not None]
+        if not vals:
+            return "—"
+        lo, hi = min(vals), max(vals)
+        return fmt.format(lo) if lo == hi else f"{fmt.format(lo)}–{fmt.format(hi)}"
+
+    for name in names:
+        failed = verdicts = 0
+        firsts, rates, shares, missing = [], [], [], []
+        for f, p in papers:
+            rd = os.path.join(f, name)
+            sp = os.path.join(rd, "summary.json")
+            entry = next((r for r in p["runs"] if r["name"] == name), None)
+            if entry is None:
+                continue
+            if not os.path.exists(sp):
+                missing.append(f"{os.path.basename(os.path.normpath(f))} (exit {entry.get('exit_status')})")
+                continue
+            sm = load(sp)
+            if sm.get("verdict") in ("failed", "held"):
+                verdicts += 1
+                failed += sm["verdict"] == "failed"
+            firsts.append(sm.get("first_loss_time"))
+            rates.append(mean_loss_rate(rd, sm))
+            esc = sm.get("oil_escaped_fraction")
+            shares.append(None if esc is None else 100 * esc)
+        print(f"| {name} | {outcome[name]} | {failed} of {verdicts} | {rng(firsts, '{:.2f}')} | "
+              f"{rng(rates, '{:.4f}')} | {rng(shares, '{:.1f}')}% | {', '.join(missing) or '—'} |")
+
+
 if __name__ == "__main__":
     if len(sys.argv) == 4 and sys.argv[1] == "collect":
         collect(sys.argv[2], sys.argv[3])
     elif len(sys.argv) == 3 and sys.argv[1] == "table":
         table(sys.argv[2])
+    elif len(sys.argv) >= 4 and sys.argv[1] == "spread":
+        spread(sys.argv[2:])
     else:
         sys.exit(__doc__)

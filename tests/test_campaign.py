@@ -81,6 +81,24 @@ def main():
         paper_folder(cons, 0.047, fine, model="consistent")
         r = run("collect", cons, camp)
         check(r.returncode != 0 and "model" in r.stderr, f"the other model accepted: {r.stdout}{r.stderr}")
+        # spread: three perturbed folders at one spacing; run a fails in two of them at the
+        # designed slopes, and the unstable run is listed as giving no result in each
+        seeds = []
+        for k, (v, rate) in enumerate([("failed", 0.004), ("failed", 0.006), ("held", 0.001)]):
+            f = os.path.join(tmp, f"seed{k}")
+            paper_folder(f, 0.094, {"a": (v, rate, True)})
+            seeds.append(f)
+        r = run("spread", *seeds)
+        check(r.returncode == 0, f"spread: {r.stderr}")
+        rows = {line.split("|")[1].strip(): line for line in r.stdout.splitlines() if line.startswith("| ") and not line.startswith("| run")}
+        a = [c.strip() for c in rows.get("a", "").split("|")]
+        check(len(a) > 6 and a[3] == "2 of 3", f"spread a's count: {rows.get('a')}")
+        check(len(a) > 6 and a[4] == "5.00", f"spread a's first loss: {rows.get('a')}")
+        check(len(a) > 6 and a[5] == "0.0010–0.0060", f"spread a's rates: {rows.get('a')}")
+        check("seed0 (exit 3)" in rows.get("unstable", "") and "seed2 (exit 3)" in rows.get("unstable", ""),
+              f"spread's unstable run: {rows.get('unstable')}")
+        r = run("spread", seeds[0], os.path.join(tmp, "p047"))
+        check(r.returncode != 0 and "dx" in r.stderr, f"spread over two spacings accepted: {r.stdout}{r.stderr}")
     if failures:
         print("\n".join(failures))
         sys.exit(1)
