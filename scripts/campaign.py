@@ -52,14 +52,20 @@ def dx_label(dx):
     return f"{dx:.4f}".rstrip("0").rstrip(".")
 
 
+def finished(folder, paper):
+    """The summary.json of each run of `paper` (a folder's paper.json) that finished, by name."""
+    out = {}
+    for r in paper["runs"]:
+        path = os.path.join(folder, r["name"], "summary.json")
+        if os.path.exists(path):
+            out[r["name"]] = load(path)
+    return out
+
+
 def collect(src, dest):
     paper = load(os.path.join(src, "paper.json"))
-    dxs, done = set(), []
-    for r in paper["runs"]:
-        s_path = os.path.join(src, r["name"], "summary.json")
-        if os.path.exists(s_path):
-            dxs.add(round(load(s_path)["dx"], 6))
-            done.append(r["name"])
+    summaries = finished(src, paper)
+    dxs, done = {round(sm["dx"], 6) for sm in summaries.values()}, list(summaries)
     if not dxs:
         fail(f"{src}: no run has a summary.json (none finished)")
     if len(dxs) > 1:
@@ -196,18 +202,11 @@ def spread(folders):
     models = {p["model"] for _, p in papers}
     if len(models) != 1:
         fail(f"the folders hold different models ({sorted(models)})")
-    dxs = set()
-    for f, p in papers:
-        for r in p["runs"]:
-            sp = os.path.join(f, r["name"], "summary.json")
-            if os.path.exists(sp):
-                dxs.add(round(load(sp)["dx"], 6))
+    summaries = [finished(f, p) for f, p in papers]
+    dxs = {round(sm["dx"], 6) for fin in summaries for sm in fin.values()}
     if len(dxs) > 1:
         fail(f"the folders' runs differ in dx ({sorted(dxs)}): spread compares one spacing")
-    names = []
-    for _, p in papers:
-        names += [r["name"] for r in p["runs"] if r["name"] not in names]
-    outcome = {}
+    outcome = {}  # every run of any folder, in the order met, with the paper's outcome
     for _, p in papers:
         for r in p["runs"]:
             outcome.setdefault(r["name"], r["paper_outcome"])
@@ -223,19 +222,17 @@ def spread(folders):
         lo, hi = min(vals), max(vals)
         return fmt.format(lo) if lo == hi else f"{fmt.format(lo)}–{fmt.format(hi)}"
 
-    for name in names:
+    for name in outcome:
         failed = verdicts = 0
         firsts, rates, shares, missing = [], [], [], []
-        for f, p in papers:
-            rd = os.path.join(f, name)
-            sp = os.path.join(rd, "summary.json")
+        for (f, p), fin in zip(papers, summaries):
             entry = next((r for r in p["runs"] if r["name"] == name), None)
             if entry is None:
                 continue
-            if not os.path.exists(sp):
+            if name not in fin:
                 missing.append(f"{os.path.basename(os.path.normpath(f))} (exit {entry.get('exit_status')})")
                 continue
-            sm = load(sp)
+            sm, rd = fin[name], os.path.join(f, name)
             if sm.get("verdict") in ("failed", "held"):
                 verdicts += 1
                 failed += sm["verdict"] == "failed"

@@ -27,7 +27,7 @@ inline std::string temp_dir(const std::string& name) { return tu::scratch("booms
 inline std::string extra_sets(const std::string& args) {
   const char* env = std::getenv("BOOMSPH_TEST_SET");
   if (env == nullptr) return "";
-  std::istringstream in(" " + args + " ");
+  std::istringstream in(args);
   std::string word;
   bool runs = false;
   while (in >> word)
