@@ -80,6 +80,7 @@ const std::map<std::string, std::string> kExpected = {
     {"gravity_three_components", "physics.gravity"},
     {"h_over_dx_out_of_range", "resolution.h_over_dx"},
     {"jitter_out_of_range", "resolution.jitter"},
+    {"domain_top_bad", "domain.top"},
     {"huge_float_layers", "walls[0].layers"},
     {"huge_gravity", "physics.gravity"},
     {"inf_end", "time.end"},

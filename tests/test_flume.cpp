@@ -10,11 +10,14 @@
 #include <vector>
 
 #include "core/archive.hpp"
+#include "core/errors.hpp"
 #include "flume/absorber.hpp"
 #include "flume/boom.hpp"
 #include "flume/flap.hpp"
 #include "flume/inlet.hpp"
+#include "flume/oil.hpp"
 #include "flume/simulation.hpp"
+#include "flume/top_outlet.hpp"
 #include "flume/tow.hpp"
 #include "core/passes.hpp"
 #include "io/case_file.hpp"
@@ -67,11 +70,12 @@ x_end = 1.0
 TEST(Flume, ComponentsInHookOrder) {
   const Simulation sim(small_flume());
   const auto& cs = sim.system().components();
-  ASSERT_EQ(cs.size(), 4u);
+  ASSERT_EQ(cs.size(), 5u);
   EXPECT_STREQ(cs[0]->name(), "flap");
   EXPECT_STREQ(cs[1]->name(), "boom");
   EXPECT_STREQ(cs[2]->name(), "inlet");
   EXPECT_STREQ(cs[3]->name(), "absorber");
+  EXPECT_STREQ(cs[4]->name(), "open top");
   ASSERT_NE(sim.boom(), nullptr);
   ASSERT_NE(sim.flap(), nullptr);
   EXPECT_EQ(sim.system().bodies().size(), 2u);
@@ -104,6 +108,89 @@ TEST(Flume, PositionVerletMovesTheBodiesAndReleasesOil) { expect_components_move
 
 TEST(Flume, VerletSchemeMovesTheBodiesAndReleasesOil) {
   expect_components_move({"time.scheme=\"verlet\"", "physics.kernel_correction=false", "physics.smagorinsky_cs=0"});
+}
+
+// The domain's open top (domain.top = "open", the default): fluid thrown above the top is taken
+// out the step it gets there, counted by phase, its oil kept in the oil account as escaped (the
+// mass balance still closes); the lists are rebuilt; more than domain.top_out_max of the fluid
+// stops the run as unstable, and with domain.top = "closed" one particle does.
+void throw_up(Simulation& sim, std::size_t i) {
+  Particles& P = sim.particles();
+  P.y[i] = sim.grid().ymax - 1e-3;
+  P.vy[i] = 50.0;  // above the top within one step
+}
+
+std::vector<std::size_t> fluid_of_phase(const Simulation& sim, int phase, std::size_t n) {
+  std::vector<std::size_t> out;
+  const Particles& P = sim.particles();
+  for (std::size_t i = 0; i < P.size() && out.size() < n; ++i)
+    if (P.is_fluid(i) && P.phase[i] == phase) out.push_back(i);
+  return out;
+}
+
+TEST(Flume, OpenTopTakesOutSprayAndCountsIt) {
+  Simulation sim(small_flume({"inlet.speed=1.0", "domain.top_out_max=0.01"}));
+  OilTracker oil(sim);
+  while (sim.time() < 0.2) sim.step(), oil.update(sim);
+  const auto water = fluid_of_phase(sim, 0, 3), oils = fluid_of_phase(sim, 1, 1);
+  ASSERT_EQ(water.size(), 3u);
+  ASSERT_EQ(oils.size(), 1u) << "the inlet released no oil";
+  const Particles& P = sim.particles();
+  const std::size_t n0 = P.size();
+  const double oil_vol = P.mass[oils[0]] / sim.rho0()[1];
+  const OilAccount a0 = oil.account(sim);
+  for (std::size_t i : water) throw_up(sim, i);
+  throw_up(sim, oils[0]);
+  const double released = sim.inlet_mass_released();
+  sim.step();
+  oil.update(sim);
+  const TopOutlet* top = sim.top_outlet();
+  ASSERT_NE(top, nullptr);
+  EXPECT_EQ(top->water_count(), 3);
+  EXPECT_EQ(top->oil_count(), 1);
+  EXPECT_DOUBLE_EQ(top->oil_volume(), oil_vol);
+  const std::size_t made = static_cast<std::size_t>(std::lround((sim.inlet_mass_released() - released) / P.mass[oils[0]]));
+  EXPECT_EQ(P.size(), n0 - 4 + made);
+  for (std::size_t i = 0; i < P.size(); ++i) ASSERT_LE(P.y[i], sim.grid().ymax);
+  EXPECT_EQ(sim.system().nlist.size(), P.size()) << "the neighbour list was not rebuilt after a removal";
+  const OilAccount a = oil.account(sim);
+  EXPECT_LT(a.mass_error, 1e-12);
+  EXPECT_GE(a.escaped, a0.escaped + oil_vol - 1e-15);
+  // its counts survive a checkpoint
+  ArchiveWriter w;
+  sim.save(w);
+  Simulation b(small_flume({"inlet.speed=1.0", "domain.top_out_max=0.01"}));
+  ArchiveReader r{w.buf};
+  b.load(r);
+  EXPECT_EQ(b.top_outlet()->water_count(), 3);
+  EXPECT_DOUBLE_EQ(b.top_outlet()->oil_volume(), oil_vol);
+}
+
+TEST(Flume, TooMuchSprayOrAClosedTopStopsTheRun) {
+  {
+    Simulation sim(small_flume({"domain.top=\"closed\""}));
+    sim.step();
+    EXPECT_EQ(sim.top_outlet(), nullptr);
+    throw_up(sim, fluid_of_phase(sim, 0, 1)[0]);
+    // one step may not rebuild the list: a few steps do
+    EXPECT_THROW(for (int k = 0; k < 50; ++k) sim.step(), InstabilityError);
+  }
+  Simulation sim(small_flume({"domain.top_out_max=0.01"}));
+  sim.step();
+  const auto n = static_cast<std::size_t>(std::ceil(0.01 * static_cast<double>(sim.fluid_count())));
+  ASSERT_GE(n, 2u);
+  const auto some = fluid_of_phase(sim, 0, n + 1);
+  for (std::size_t k = 0; k < n; ++k) throw_up(sim, some[k]);
+  sim.step();  // n may leave
+  EXPECT_EQ(sim.top_outlet()->water_count(), static_cast<long>(n));
+  const auto more = fluid_of_phase(sim, 0, 1);
+  throw_up(sim, more[0]);
+  try {
+    sim.step();
+    FAIL() << "one more than domain.top_out_max left and the run went on";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("domain.top_out_max"), std::string::npos) << e.what();
+  }
 }
 
 // The water fills a walled flume from wall to wall: its columns' cells end at the right wall's

@@ -180,6 +180,8 @@ struct Case : Model {
   // domain
   bool domain_auto = true;
   Vec2 domain_min{0, 0}, domain_max{0, 0};
+  bool domain_top_open = true;  // [domain] top: a fluid particle above the top is taken out (TopOutlet)
+  double top_out_max = 0.001;   // the most that may leave so, a fraction of the fluid particles at the start
 
   // output
   bool snapshots = true;

@@ -6,6 +6,7 @@
 
 #include "core/grid.hpp"
 #include "flume/oil_fields.hpp"
+#include "flume/top_outlet.hpp"
 
 namespace boomsph {
 
@@ -264,6 +265,12 @@ OilAccount OilTracker::account(const Simulation& sim) const {
   a.released += sim.oil_removed_volume();
   a.escaped += sim.oil_removed_volume();
   mass += sim.oil_removed_mass();
+  // oil thrown out through the domain's open top is counted as escaped, the conservative reading
+  if (const TopOutlet* top = sim.top_outlet()) {
+    a.released += top->oil_volume();
+    a.escaped += top->oil_volume();
+    mass += top->oil_mass();
+  }
   if (c.inlet.enabled && sim.time() <= c.inlet.duration) {
     const double rho = sim.rho0()[static_cast<std::size_t>(c.inlet.phase)];
     a.not_released = std::max(0.0, (sim.inlet_mass_planned() - sim.inlet_mass_released()) / rho);

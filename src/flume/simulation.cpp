@@ -21,6 +21,7 @@
 #include "flume/geometry.hpp"
 #include "flume/inlet.hpp"
 #include "flume/oil.hpp"
+#include "flume/top_outlet.hpp"
 
 namespace boomsph {
 
@@ -497,6 +498,13 @@ Simulation::Simulation(const Case& c) : case_(c), oil_x_source_min_(oil_source_x
       sink_ = sk.get();
       sys_->add(std::move(sk));
     }
+  }
+  if (case_.domain_top_open) {
+    const auto n0 = static_cast<double>(sys_->fluid_count());
+    auto top = std::make_unique<TopOutlet>(case_.carrier_phase(), sys_->rho0,
+                                           static_cast<long>(std::ceil(case_.top_out_max * n0)));
+    top_ = top.get();
+    sys_->add(std::move(top));
   }
 }
 

@@ -514,6 +514,12 @@ void read_domain(Section& top, Case& c) {
   }
   c.periodic_x = s.boolean("periodic_x", false);
   if (c.periodic_x && c.domain_auto) s.fail_section("periodic_x needs an explicit domain (min, max)");
+  const std::string top_kind = s.str("top", "open");
+  if (top_kind == "open") c.domain_top_open = true;
+  else if (top_kind == "closed") c.domain_top_open = false;
+  else s.fail("top", fmt::format("must be \"open\" (a fluid particle above the top is taken out and counted) or "
+                            "\"closed\" (it stops the run) (got \"{}\")", top_kind));
+  c.top_out_max = s.in_range("top_out_max", 0.001, 0.0, 1.0);
   s.finish();
 }
 

@@ -16,8 +16,9 @@ namespace boomsph {
 namespace {
 // version 05: the components write their own state (version 04 and earlier cannot be resumed);
 // 06: the bodies' accelerations and the boom's force impulses; 07: the boom's speed-rise start
-// after its impulses, in every case, and the current's controller and oil sink
-constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '7'};
+// after its impulses, in every case, and the current's controller and oil sink; 08: the open top's
+// counts (domain.top)
+constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '8'};
 }  // namespace
 
 void write_checkpoint(const std::string& dir, const Simulation& sim, const OilTracker& oil, const RunState& st,
