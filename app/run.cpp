@@ -23,7 +23,7 @@
 #include "flume/oil.hpp"
 #include "flume/oil_fields.hpp"
 #include "flume/simulation.hpp"
-#include "flume/top_outlet.hpp"
+#include "flume/spray_outlet.hpp"
 #include "io/case_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/exit_status.hpp"
@@ -302,11 +302,21 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
         j["speed_rise_start"] = b->speed_rise_start() >= 0 ? json(b->speed_rise_start()) : json(nullptr);
     }
   }
-  if (const TopOutlet* top = sim.top_outlet()) {
-    // what left through the domain's open top (domain.top): spray, taken out; its oil is escaped
-    j["top_out_water"] = top->water_count();
-    j["top_out_oil"] = top->oil_count();
-    j["top_out_oil_volume"] = top->oil_volume();
+  if (const SprayOutlet* out = sim.spray_outlet()) {
+    // what left as spray, taken out, its oil counted as escaped: through the domain's open top
+    // (domain.top) and over the wave maker (wavemaker.back)
+    if (out->top()) {
+      const auto& k = out->count(SprayOutlet::kTop);
+      j["top_out_water"] = k.water;
+      j["top_out_oil"] = k.oil;
+      j["top_out_oil_volume"] = k.oil_volume;
+    }
+    if (out->behind_flap()) {
+      const auto& k = out->count(SprayOutlet::kBehindFlap);
+      j["flap_out_water"] = k.water;
+      j["flap_out_oil"] = k.oil;
+      j["flap_out_oil_volume"] = k.oil_volume;
+    }
   }
   if (const Current* k = sim.current()) {
     j["current_target"] = k->target(sim.time());
@@ -358,22 +368,23 @@ int loop(const std::string& dir, Simulation& sim, OilTracker& oil, RunState& st,
 
   if (st.output_index == 0) do_output();
   const double eps = 1e-9 * c.t_end;
-  long top_out_seen = sim.top_outlet() ? sim.top_outlet()->water_count() + sim.top_outlet()->oil_count() : 0;
+  long spray_seen = sim.spray_outlet() ? sim.spray_outlet()->total() : 0;
   while (sim.time() < c.t_end - eps && !run_is_over(sim, oil)) {
     if (c.max_steps > 0 && sim.steps() >= c.max_steps) break;
     const double cap = std::min(st.next_output, c.t_end) - sim.time();
     sim.step(cap > eps ? cap : 0);
     oil.update(sim);
     ++steps_this;
-    if (const TopOutlet* top = sim.top_outlet(); top && top->water_count() + top->oil_count() > top_out_seen) {
-      const auto& e = top->last();
+    if (const SprayOutlet* out = sim.spray_outlet(); out && out->total() > spray_seen) {
+      const auto& e = out->last();
       if (tty) fmt::print("\n");
       fmt::print(stderr,
-                 "boomsph: note: t = {:.4g} s: fluid particle {} ({}) left through the domain's top at x = {:.3g} m "
-                 "with velocity ({:.3g}, {:.3g}) m/s and was taken out ({} so far; domain.top)\n",
-                 e.t, e.id, c.phases[static_cast<std::size_t>(e.phase)].name, e.x, e.vx, e.vy,
-                 top->water_count() + top->oil_count());
-      top_out_seen = top->water_count() + top->oil_count();
+                 "boomsph: note: t = {:.4g} s: fluid particle {} ({}) left {} at ({:.3g}, {:.3g}) m with velocity "
+                 "({:.3g}, {:.3g}) m/s and was taken out ({} so far; {})\n",
+                 e.t, e.id, c.phases[static_cast<std::size_t>(e.phase)].name,
+                 e.way == SprayOutlet::kTop ? "through the domain's top" : "over the wave maker, behind the flap", e.x,
+                 e.y, e.vx, e.vy, out->total(), e.way == SprayOutlet::kTop ? "domain.top" : "wavemaker.back");
+      spray_seen = out->total();
     }
     if (sim.time() >= st.next_output - eps) do_output();
     if (sim.time() >= next_ck - eps) {

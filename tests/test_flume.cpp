@@ -17,7 +17,7 @@
 #include "flume/inlet.hpp"
 #include "flume/oil.hpp"
 #include "flume/simulation.hpp"
-#include "flume/top_outlet.hpp"
+#include "flume/spray_outlet.hpp"
 #include "flume/tow.hpp"
 #include "core/passes.hpp"
 #include "io/case_file.hpp"
@@ -75,7 +75,7 @@ TEST(Flume, ComponentsInHookOrder) {
   EXPECT_STREQ(cs[1]->name(), "boom");
   EXPECT_STREQ(cs[2]->name(), "inlet");
   EXPECT_STREQ(cs[3]->name(), "absorber");
-  EXPECT_STREQ(cs[4]->name(), "open top");
+  EXPECT_STREQ(cs[4]->name(), "spray outlet");
   ASSERT_NE(sim.boom(), nullptr);
   ASSERT_NE(sim.flap(), nullptr);
   EXPECT_EQ(sim.system().bodies().size(), 2u);
@@ -144,11 +144,12 @@ TEST(Flume, OpenTopTakesOutSprayAndCountsIt) {
   const double released = sim.inlet_mass_released();
   sim.step();
   oil.update(sim);
-  const TopOutlet* top = sim.top_outlet();
-  ASSERT_NE(top, nullptr);
-  EXPECT_EQ(top->water_count(), 3);
-  EXPECT_EQ(top->oil_count(), 1);
-  EXPECT_DOUBLE_EQ(top->oil_volume(), oil_vol);
+  const SprayOutlet* out = sim.spray_outlet();
+  ASSERT_NE(out, nullptr);
+  EXPECT_EQ(out->count(SprayOutlet::kTop).water, 3);
+  EXPECT_EQ(out->count(SprayOutlet::kTop).oil, 1);
+  EXPECT_DOUBLE_EQ(out->count(SprayOutlet::kTop).oil_volume, oil_vol);
+  EXPECT_EQ(out->count(SprayOutlet::kBehindFlap).water, 0);
   const std::size_t made = static_cast<std::size_t>(std::lround((sim.inlet_mass_released() - released) / P.mass[oils[0]]));
   EXPECT_EQ(P.size(), n0 - 4 + made);
   for (std::size_t i = 0; i < P.size(); ++i) ASSERT_LE(P.y[i], sim.grid().ymax);
@@ -162,15 +163,49 @@ TEST(Flume, OpenTopTakesOutSprayAndCountsIt) {
   Simulation b(small_flume({"inlet.speed=1.0", "domain.top_out_max=0.01"}));
   ArchiveReader r{w.buf};
   b.load(r);
-  EXPECT_EQ(b.top_outlet()->water_count(), 3);
-  EXPECT_DOUBLE_EQ(b.top_outlet()->oil_volume(), oil_vol);
+  EXPECT_EQ(b.spray_outlet()->count(SprayOutlet::kTop).water, 3);
+  EXPECT_DOUBLE_EQ(b.spray_outlet()->oil_volume(), oil_vol);
+}
+
+// Water that gets over the flap, behind its back face, is taken out as spray over the wave
+// maker (wavemaker.back = "open", the default): it would otherwise fall on the floor behind the
+// flap and through it (the literal fig7-waves at dx = 0.047 stopped so). The flap here leans
+// (amplitude 6 degrees): the test is in its frame.
+TEST(Flume, WaterBehindTheFlapIsTakenOut) {
+  Simulation sim(small_flume({"domain.top_out_max=0.01"}));
+  while (sim.time() < 0.2) sim.step();
+  const Flap* flap = sim.flap();
+  ASSERT_NE(flap, nullptr);
+  ASSERT_NE(flap->theta, 0.0);
+  Particles& P = sim.particles();
+  const auto w = fluid_of_phase(sim, 0, 2);
+  const double dx = 0.05, c = std::cos(flap->theta), s = std::sin(flap->theta);
+  // one 1.5 spacings behind the hinge's line at 0.5 m up: 4 layers' worth behind the back face
+  // (3 layers); one just in front of the face, which stays
+  const double up = 0.5;
+  P.x[w[0]] = flap->xc + c * (-4.0 * dx) - s * up, P.y[w[0]] = flap->yc + s * (-4.0 * dx) + c * up;
+  P.vx[w[0]] = P.vy[w[0]] = 0;
+  const long id_front = P.id[w[1]];
+  P.x[w[1]] = flap->xc + c * (0.5 * dx) - s * (up + 0.2), P.y[w[1]] = flap->yc + s * (0.5 * dx) + c * (up + 0.2);
+  P.vx[w[1]] = P.vy[w[1]] = 0;
+  sim.step();
+  const SprayOutlet* out = sim.spray_outlet();
+  ASSERT_NE(out, nullptr);
+  EXPECT_EQ(out->count(SprayOutlet::kBehindFlap).water, 1);
+  EXPECT_EQ(out->count(SprayOutlet::kTop).water, 0);
+  EXPECT_NE(std::find(P.id.begin(), P.id.end(), id_front), P.id.end()) << "the particle in front of the flap was taken out";
+  // every fluid particle left is in front of the flap's back face
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i)) {
+      ASSERT_GE(c * (P.x[i] - flap->xc) + s * (P.y[i] - flap->yc), -3.5 * dx) << "fluid left behind the flap";
+    }
 }
 
 TEST(Flume, TooMuchSprayOrAClosedTopStopsTheRun) {
   {
-    Simulation sim(small_flume({"domain.top=\"closed\""}));
+    Simulation sim(small_flume({"domain.top=\"closed\"", "wavemaker.back=\"closed\""}));
     sim.step();
-    EXPECT_EQ(sim.top_outlet(), nullptr);
+    EXPECT_EQ(sim.spray_outlet(), nullptr);
     throw_up(sim, fluid_of_phase(sim, 0, 1)[0]);
     // one step may not rebuild the list: a few steps do
     EXPECT_THROW(for (int k = 0; k < 50; ++k) sim.step(), InstabilityError);
@@ -182,7 +217,7 @@ TEST(Flume, TooMuchSprayOrAClosedTopStopsTheRun) {
   const auto some = fluid_of_phase(sim, 0, n + 1);
   for (std::size_t k = 0; k < n; ++k) throw_up(sim, some[k]);
   sim.step();  // n may leave
-  EXPECT_EQ(sim.top_outlet()->water_count(), static_cast<long>(n));
+  EXPECT_EQ(sim.spray_outlet()->count(SprayOutlet::kTop).water, static_cast<long>(n));
   const auto more = fluid_of_phase(sim, 0, 1);
   throw_up(sim, more[0]);
   try {

@@ -52,6 +52,7 @@ struct FlumeDef {
   bool enabled = false;
   double length = 18.0, depth = 2.5, wall_height = 3.5;
   int layers = 3;
+  bool back_open = true;        // fluid behind the flap is taken out (SprayOutlet)
 };
 
 struct WaveMakerDef {
@@ -61,6 +62,7 @@ struct WaveMakerDef {
   double hinge_x = 0.0, hinge_y = 0.0;
   double height = 3.5;         // flap length from the hinge
   int layers = 3;
+  bool back_open = true;        // fluid behind the flap is taken out (SprayOutlet)
 };
 
 struct AbsorberDef {
@@ -180,7 +182,7 @@ struct Case : Model {
   // domain
   bool domain_auto = true;
   Vec2 domain_min{0, 0}, domain_max{0, 0};
-  bool domain_top_open = true;  // [domain] top: a fluid particle above the top is taken out (TopOutlet)
+  bool domain_top_open = true;  // [domain] top: a fluid particle above the top is taken out (SprayOutlet)
   double top_out_max = 0.001;   // the most that may leave so, a fraction of the fluid particles at the start
 
   // output

@@ -6,7 +6,7 @@
 
 #include "core/grid.hpp"
 #include "flume/oil_fields.hpp"
-#include "flume/top_outlet.hpp"
+#include "flume/spray_outlet.hpp"
 
 namespace boomsph {
 
@@ -265,11 +265,12 @@ OilAccount OilTracker::account(const Simulation& sim) const {
   a.released += sim.oil_removed_volume();
   a.escaped += sim.oil_removed_volume();
   mass += sim.oil_removed_mass();
-  // oil thrown out through the domain's open top is counted as escaped, the conservative reading
-  if (const TopOutlet* top = sim.top_outlet()) {
-    a.released += top->oil_volume();
-    a.escaped += top->oil_volume();
-    mass += top->oil_mass();
+  // oil thrown out as spray (the domain's open top, over the wave maker) is counted as escaped, the
+  // conservative reading
+  if (const SprayOutlet* out = sim.spray_outlet()) {
+    a.released += out->oil_volume();
+    a.escaped += out->oil_volume();
+    mass += out->oil_mass();
   }
   if (c.inlet.enabled && sim.time() <= c.inlet.duration) {
     const double rho = sim.rho0()[static_cast<std::size_t>(c.inlet.phase)];

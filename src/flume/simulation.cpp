@@ -21,7 +21,7 @@
 #include "flume/geometry.hpp"
 #include "flume/inlet.hpp"
 #include "flume/oil.hpp"
-#include "flume/top_outlet.hpp"
+#include "flume/spray_outlet.hpp"
 
 namespace boomsph {
 
@@ -499,12 +499,14 @@ Simulation::Simulation(const Case& c) : case_(c), oil_x_source_min_(oil_source_x
       sys_->add(std::move(sk));
     }
   }
-  if (case_.domain_top_open) {
+  const Flap* behind = case_.wavemaker.enabled && case_.wavemaker.back_open ? flap_ : nullptr;
+  if (case_.domain_top_open || behind) {
     const auto n0 = static_cast<double>(sys_->fluid_count());
-    auto top = std::make_unique<TopOutlet>(case_.carrier_phase(), sys_->rho0,
-                                           static_cast<long>(std::ceil(case_.top_out_max * n0)));
-    top_ = top.get();
-    sys_->add(std::move(top));
+    auto out = std::make_unique<SprayOutlet>(case_.domain_top_open, behind, case_.wavemaker.layers, dx,
+                                             case_.carrier_phase(), sys_->rho0,
+                                             static_cast<long>(std::ceil(case_.top_out_max * n0)));
+    spray_ = out.get();
+    sys_->add(std::move(out));
   }
 }
 

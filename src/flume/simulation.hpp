@@ -18,7 +18,7 @@ class Current;
 class Flap;
 class Inlet;
 class OilSink;
-class TopOutlet;
+class SprayOutlet;
 
 class Simulation {
 public:
@@ -64,8 +64,9 @@ public:
   /// The current's controller and its oil sink ([current]), or nullptr.
   const Current* current() const { return current_; }
   const OilSink* sink() const { return sink_; }
-  /// The open top (case domain.top = "open"): what left through the domain's top; null when closed.
-  const TopOutlet* top_outlet() const { return top_; }
+  /// What left as spray through the domain's open top (domain.top) and over the wave maker
+  /// (wavemaker.back); null when both are closed.
+  const SprayOutlet* spray_outlet() const { return spray_; }
   /// Oil taken out by the sink so far: mass (kg per metre) and volume (m^2 per metre).
   double oil_removed_mass() const;
   double oil_removed_volume() const;
@@ -96,7 +97,7 @@ private:
   Inlet* inlet_ = nullptr;
   Current* current_ = nullptr;
   OilSink* sink_ = nullptr;
-  TopOutlet* top_ = nullptr;
+  SprayOutlet* spray_ = nullptr;
   double oil_x_source_min_ = 0;  // oil_source_x_min of the case, for the contact test in step()
 };
 

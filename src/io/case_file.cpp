@@ -613,6 +613,11 @@ void read_wavemaker(Section& top, Case& c) {
     w.hinge_y = s.coord("hinge_y", 0.0);
     w.height = s.in_range("height", c.flume.wall_height, 1e-3, 1e3);
     w.layers = static_cast<int>(s.integer("layers", c.flume.layers, 1, 10));
+    const std::string back = s.str("back", "open");
+    if (back == "open") w.back_open = true;
+    else if (back == "closed") w.back_open = false;
+    else s.fail("back", fmt::format("must be \"open\" (a fluid particle that gets behind the flap is taken out and "
+                                    "counted) or \"closed\" (got \"{}\")", back));
   }
   s.finish();
 }

@@ -16,8 +16,8 @@ namespace boomsph {
 namespace {
 // version 05: the components write their own state (version 04 and earlier cannot be resumed);
 // 06: the bodies' accelerations and the boom's force impulses; 07: the boom's speed-rise start
-// after its impulses, in every case, and the current's controller and oil sink; 08: the open top's
-// counts (domain.top)
+// after its impulses, in every case, and the current's controller and oil sink; 08: the spray outlet's
+// counts (domain.top, wavemaker.back)
 constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '0', '8'};
 }  // namespace
 
