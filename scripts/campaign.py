@@ -80,14 +80,33 @@ def collect(src, dest):
     if os.path.exists(old) and sorted(load(old)["overrides"]) != sorted(paper["overrides"]):
         fail(f"{out} holds runs made with {load(old)['overrides']}; {src}'s were made with {paper['overrides']}")
     os.makedirs(out, exist_ok=True)
-    shutil.copyfile(os.path.join(src, "paper.json"), os.path.join(out, "paper.json"))
+    # a folder that reruns some of a spacing's runs (`boomsph paper --only ...`) replaces those
+    # runs' entries and files, and keeps the others
+    merged = dict(paper)
+    if os.path.exists(old):
+        mine = {r["name"] for r in paper["runs"]}
+        kept = [r for r in load(old)["runs"] if r["name"] not in mine]
+        merged["runs"] = kept + list(paper["runs"])
+        order = [r["name"] for r in load(old)["runs"]]
+        merged["runs"].sort(key=lambda r: order.index(r["name"]) if r["name"] in order else len(order))
+        for r in paper["runs"]:
+            if r["name"] not in done:  # rerun and not finished: its old files go
+                for f in ("summary.json", "timeseries.csv"):
+                    stale = os.path.join(out, r["name"], f)
+                    if os.path.exists(stale):
+                        os.remove(stale)
+    tmp = os.path.join(out, "paper.json.tmp")
+    with open(tmp, "w") as f:
+        json.dump(merged, f, indent=2)
+        f.write("\n")
+    os.replace(tmp, os.path.join(out, "paper.json"))
     for name in done:
         os.makedirs(os.path.join(out, name), exist_ok=True)
         for f in ("summary.json", "timeseries.csv"):
             p = os.path.join(src, name, f)
             if os.path.exists(p):
                 shutil.copyfile(p, os.path.join(out, name, f))
-    print(f"{src} -> {out}: {len(done)} of {len(paper['runs'])} runs finished")
+    print(f"{src} -> {out}: {len(done)} of {len(paper['runs'])} runs finished; the spacing holds {len(merged['runs'])} runs")
 
 
 def mean_loss_rate(run_dir, summary):

@@ -68,6 +68,23 @@ def main():
         check("no (the verdicts differ)" in rows.get("d", ""), f"d: {rows.get('d')}")
         check("**no**" in rows.get("d", ""), f"d disagrees with the paper at the finest spacing: {rows.get('d')}")
         check("no result (exit 3)" in rows.get("unstable", ""), f"the unstable run: {rows.get('unstable')}")
+        # a rerun of one run of a spacing (`paper --only`) replaces that run and keeps the others:
+        # the unstable run, rerun and finished as failed at 0.006 m^2/s, gets its row
+        rerun = os.path.join(tmp, "p047-rerun")
+        paper_folder(rerun, 0.047, {"unstable": ("failed", 0.006, True)})
+        pj = os.path.join(rerun, "paper.json")
+        p = json.load(open(pj))
+        p["runs"] = [r for r in p["runs"] if not (r["name"] == "unstable" and r["exit_status"] == 3)]
+        json.dump(p, open(pj, "w"))
+        r = run("collect", rerun, camp)
+        check(r.returncode == 0, f"collect of a rerun: {r.stderr}")
+        merged = json.load(open(os.path.join(camp, "0.047", "paper.json")))
+        check([x["name"] for x in merged["runs"]] == ["a", "b", "c", "d", "unstable"], f"merged runs: {merged['runs']}")
+        r = run("table", camp)
+        rows = {line.split("|")[1].strip(): line for line in r.stdout.splitlines() if line.startswith("| ") and not line.startswith("| run")}
+        check("0.0060" in rows.get("unstable", "") and "no result" in rows.get("unstable", ""),
+              f"the rerun's row (coarse still no result, fine 0.0060): {rows.get('unstable')}")
+        check("0.0085" in rows.get("a", ""), f"row a lost by the rerun: {rows.get('a')}")
         # a spacing collected again with other overrides, or the other model, is refused
         other = os.path.join(tmp, "p047b")
         paper_folder(other, 0.047, fine)
