@@ -188,15 +188,25 @@ TEST(Flume, WaterBehindTheFlapIsTakenOut) {
   const long id_front = P.id[w[1]];
   P.x[w[1]] = flap->xc + c * (0.5 * dx) - s * (up + 0.2), P.y[w[1]] = flap->yc + s * (0.5 * dx) + c * (up + 0.2);
   P.vx[w[1]] = P.vy[w[1]] = 0;
+  // one above the flap's top (1 m) and behind its back face, moving back over it toward the flume:
+  // it stays; the same moving away is taken out
+  const auto w2 = fluid_of_phase(sim, 0, 4);
+  const long id_over = P.id[w2[2]];
+  for (int k : {2, 3}) {
+    P.x[w2[k]] = flap->xc + c * (-4.0 * dx) - s * 1.2, P.y[w2[k]] = flap->yc + s * (-4.0 * dx) + c * 1.2;
+    P.vx[w2[k]] = k == 2 ? 1.0 : -1.0, P.vy[w2[k]] = 0;
+  }
+  P.x[w2[3]] -= s * 0.2, P.y[w2[3]] += c * 0.2;  // 0.2 m higher: not on top of the other
   sim.step();
   const SprayOutlet* out = sim.spray_outlet();
   ASSERT_NE(out, nullptr);
-  EXPECT_EQ(out->count(SprayOutlet::kBehindFlap).water, 1);
+  EXPECT_EQ(out->count(SprayOutlet::kBehindFlap).water, 2);
   EXPECT_EQ(out->count(SprayOutlet::kTop).water, 0);
   EXPECT_NE(std::find(P.id.begin(), P.id.end(), id_front), P.id.end()) << "the particle in front of the flap was taken out";
-  // every fluid particle left is in front of the flap's back face
+  EXPECT_NE(std::find(P.id.begin(), P.id.end(), id_over), P.id.end()) << "the particle over the flap moving back was taken out";
+  // every fluid particle left below the flap's top is in front of its back face
   for (std::size_t i = 0; i < P.size(); ++i)
-    if (P.is_fluid(i)) {
+    if (P.is_fluid(i) && -s * (P.x[i] - flap->xc) + c * (P.y[i] - flap->yc) < 1.0) {
       ASSERT_GE(c * (P.x[i] - flap->xc) + s * (P.y[i] - flap->yc), -3.5 * dx) << "fluid left behind the flap";
     }
 }

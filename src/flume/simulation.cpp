@@ -502,7 +502,8 @@ Simulation::Simulation(const Case& c) : case_(c), oil_x_source_min_(oil_source_x
   const Flap* behind = case_.wavemaker.enabled && case_.wavemaker.back_open ? flap_ : nullptr;
   if (case_.domain_top_open || behind) {
     const auto n0 = static_cast<double>(sys_->fluid_count());
-    auto out = std::make_unique<SprayOutlet>(case_.domain_top_open, behind, case_.wavemaker.layers, dx,
+    auto out = std::make_unique<SprayOutlet>(case_.domain_top_open, behind, case_.wavemaker.layers,
+                                             case_.wavemaker.height, dx,
                                              case_.carrier_phase(), sys_->rho0,
                                              static_cast<long>(std::ceil(case_.top_out_max * n0)));
     spray_ = out.get();

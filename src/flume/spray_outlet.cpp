@@ -14,9 +14,9 @@ namespace {
 constexpr std::uint8_t kFluid = static_cast<std::uint8_t>(Kind::Fluid);
 }  // namespace
 
-SprayOutlet::SprayOutlet(bool top, const Flap* flap, int layers, double dx, int carrier, std::vector<double> rho0,
-                         long max_out)
-    : top_(top), flap_(flap), back_(-(static_cast<double>(layers) + 0.5) * dx), carrier_(carrier),
+SprayOutlet::SprayOutlet(bool top, const Flap* flap, int layers, double height, double dx, int carrier,
+                         std::vector<double> rho0, long max_out)
+    : top_(top), flap_(flap), back_(-(static_cast<double>(layers) + 0.5) * dx), height_(height), carrier_(carrier),
       rho0_(std::move(rho0)), max_out_(max_out) {}
 
 void SprayOutlet::emit(System& S) {
@@ -25,12 +25,15 @@ void SprayOutlet::emit(System& S) {
   // the cell grid refuses a particle above its top (CellGrid::build): take it out before the next
   // list is built, which comes after this hook in either scheme
   const double top = top_ ? S.grid.ymax : HUGE_VAL;
-  // behind the flap: the particle's x in the flap's frame (x = xc + R(theta) l) below the back face
+  // behind the flap: the particle's x in the flap's frame (x = xc + R(theta) l) below the back face,
+  // under the flap's top, or over it and moving away
   const double c = flap_ ? std::cos(flap_->theta) : 1.0, s = flap_ ? std::sin(flap_->theta) : 0.0;
   const double hx = flap_ ? flap_->xc : 0.0, hy = flap_ ? flap_->yc : 0.0;
   auto way = [&](std::size_t i) -> int {
     if (P.y[i] > top) return kTop;
-    if (flap_ && c * (P.x[i] - hx) + s * (P.y[i] - hy) < back_) return kBehindFlap;
+    if (flap_ && c * (P.x[i] - hx) + s * (P.y[i] - hy) < back_ &&
+        (-s * (P.x[i] - hx) + c * (P.y[i] - hy) < height_ || c * P.vx[i] + s * P.vy[i] < 0))
+      return kBehindFlap;
     return -1;
   };
   bool any = false;

@@ -18,10 +18,13 @@ class Flap;
 class SprayOutlet : public Component {
 public:
   /// top: take out fluid above the domain's top. flap (null: none): take out fluid more than half a
-  /// spacing behind the flap's back face, the flap being `layers` particles of dx thick.
+  /// spacing behind the flap's back face, the flap being `layers` particles of dx thick and `height`
+  /// long: below its top, or above it moving away from the flume (above it and moving back, it may
+  /// still land in front).
   /// carrier: the carrier phase (water); every other phase is oil. max_out: the most particles that
   /// may leave in all before the run stops as unstable.
-  SprayOutlet(bool top, const Flap* flap, int layers, double dx, int carrier, std::vector<double> rho0, long max_out);
+  SprayOutlet(bool top, const Flap* flap, int layers, double height, double dx, int carrier, std::vector<double> rho0,
+              long max_out);
   const char* name() const override { return "spray outlet"; }
   void emit(System& S) override;
   void save(ArchiveWriter& w) const override;
@@ -52,6 +55,7 @@ private:
   bool top_;
   const Flap* flap_;
   double back_;  // the flap's back face less half a spacing, in its own frame (negative)
+  double height_;
   int carrier_;
   std::vector<double> rho0_;
   long max_out_;
