@@ -119,6 +119,13 @@ def instants(rd, summary):
     return dict(zip(STAGES, out)), end
 
 
+def merged_record(path, record):
+    """The figures record at path (if any) with record's runs put in: --only redraws some figures."""
+    old = load_json(path) or {}
+    old.update(record)
+    return old
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--boomsph", required=True, help="the boomsph executable")
@@ -126,6 +133,8 @@ def main():
     ap.add_argument("--out", required=True, help="output folder (e.g. docs/paper)")
     ap.add_argument("--prefix", required=True, help="file prefix (e.g. literal, consistent)")
     ap.add_argument("--width", type=int, default=700, help="width of one panel, pixels (default 700)")
+    ap.add_argument("--only", action="append", choices=sorted(FIGURES),
+                    help="draw only this figure (repeatable); the others' PNGs and records are kept")
     a = ap.parse_args()
     import matplotlib
     matplotlib.use("Agg")
@@ -136,6 +145,8 @@ def main():
     record = {}
     with tempfile.TemporaryDirectory() as tmp:
         for fig, names in FIGURES.items():
+            if a.only and fig not in a.only:
+                continue
             panels = []
             for name in names:
                 rd, s = pick_run(a.runs, name)
@@ -180,9 +191,12 @@ def main():
             f.savefig(path, dpi=dpi)
             plt.close(f)
             print(f"{path}: {', '.join(n for n in names)}")
-    with open(os.path.join(a.out, f"{a.prefix}-figures.json"), "w") as f:
+    path = os.path.join(a.out, f"{a.prefix}-figures.json")
+    record = merged_record(path, record) if a.only else record
+    with open(path + ".tmp", "w") as f:
         json.dump(record, f, indent=1, sort_keys=True)
         f.write("\n")
+    os.replace(path + ".tmp", path)
 
 
 if __name__ == "__main__":

@@ -81,6 +81,12 @@ with tempfile.TemporaryDirectory() as tmp:
     run_folder(fine, "fig5-u07", None, rows, snapshots=False)
     uw = run_folder(coarse, "fig5-u07", None, rows)
     check("pick unfinished with snapshots", pf.pick_run([fine, coarse], "fig5-u07")[0], uw)
+    # --only redraws some figures: their runs' records replace the old ones, the others stay
+    rec = os.path.join(tmp, "literal-figures.json")
+    json.dump({"fig4-light": {"dx": 0.047}, "fig7-waves": {"dx": 0.094}}, open(rec, "w"))
+    m = pf.merged_record(rec, {"fig7-waves": {"dx": 0.047}, "fig7-calm": {"dx": 0.047}})
+    check("merged record", m, {"fig4-light": {"dx": 0.047}, "fig7-waves": {"dx": 0.047}, "fig7-calm": {"dx": 0.047}})
+    check("merged into nothing", pf.merged_record(os.path.join(tmp, "none.json"), {"a": 1}), {"a": 1})
 
 if failures:
     print("\n".join(failures))
