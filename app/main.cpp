@@ -20,6 +20,7 @@
 #include "post/render.hpp"
 #include "run.hpp"
 #include "flume/simulation.hpp"
+#include "flume/spray_outlet.hpp"
 #include "tools.hpp"
 
 namespace fs = std::filesystem;
@@ -51,6 +52,13 @@ int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
                "  sound speed {:.4g} m/s, end time {} s\n",
                path, c.name, c.dx, c.h(), kernel_name(c.kernel), sim.particles().size(), sim.fluid_count(), walls,
                bodies, sim.sound_speed(), c.t_end);
+    const CellGrid& g = sim.grid();
+    std::string spray = "none (domain.top and wavemaker.back closed)";
+    if (const SprayOutlet* out = sim.spray_outlet())
+      spray = fmt::format("taken out {}{}{}, at most {} particles (domain.top_out_max)", out->top() ? "above the top" : "",
+                          out->top() && out->behind_flap() ? " and " : "", out->behind_flap() ? "behind the flap" : "",
+                          out->max_out());
+    fmt::print("  domain [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] m; spray {}\n", g.xmin, g.xmax, g.ymin, g.ymax, spray);
     return 0;
   });
 }

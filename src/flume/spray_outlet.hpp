@@ -43,6 +43,8 @@ public:
   double oil_mass() const { return counts_[0].oil_mass + counts_[1].oil_mass; }
   bool top() const { return top_; }
   bool behind_flap() const { return flap_ != nullptr; }
+  /// The most particles that may leave in all before the run stops as unstable.
+  long max_out() const { return max_out_; }
   /// The last particle to leave: its id, time (s), position, velocity and way out (for the log).
   struct Exit {
     long id = -1;
