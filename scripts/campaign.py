@@ -76,19 +76,17 @@ def collect(src, dest):
         if os.path.exists(pj) and load(pj)["model"] != paper["model"]:
             fail(f"{dest} holds the {load(pj)['model']} model's runs; this folder has the {paper['model']} model's")
     out = os.path.join(dest, dx_label(dx))
-    old = os.path.join(out, "paper.json")
-    if os.path.exists(old) and sorted(load(old)["overrides"]) != sorted(paper["overrides"]):
-        fail(f"{out} holds runs made with {load(old)['overrides']}; {src}'s were made with {paper['overrides']}")
+    old_path = os.path.join(out, "paper.json")
+    old = load(old_path) if os.path.exists(old_path) else None
+    if old and sorted(old["overrides"]) != sorted(paper["overrides"]):
+        fail(f"{out} holds runs made with {old['overrides']}; {src}'s were made with {paper['overrides']}")
     os.makedirs(out, exist_ok=True)
     # a folder that reruns some of a spacing's runs (`boomsph paper --only ...`) replaces those
     # runs' entries and files, and keeps the others
     merged = dict(paper)
-    if os.path.exists(old):
-        mine = {r["name"] for r in paper["runs"]}
-        kept = [r for r in load(old)["runs"] if r["name"] not in mine]
-        merged["runs"] = kept + list(paper["runs"])
-        order = [r["name"] for r in load(old)["runs"]]
-        merged["runs"].sort(key=lambda r: order.index(r["name"]) if r["name"] in order else len(order))
+    if old:
+        mine = {r["name"]: r for r in paper["runs"]}
+        merged["runs"] = [mine.pop(r["name"], r) for r in old["runs"]] + list(mine.values())
         for r in paper["runs"]:
             if r["name"] not in done:  # rerun and not finished: its old files go
                 for f in ("summary.json", "timeseries.csv"):

@@ -52,7 +52,6 @@ struct FlumeDef {
   bool enabled = false;
   double length = 18.0, depth = 2.5, wall_height = 3.5;
   int layers = 3;
-  bool back_open = true;        // fluid behind the flap is taken out (SprayOutlet)
 };
 
 struct WaveMakerDef {

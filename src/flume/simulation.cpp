@@ -499,7 +499,7 @@ Simulation::Simulation(const Case& c) : case_(c), oil_x_source_min_(oil_source_x
       sys_->add(std::move(sk));
     }
   }
-  const Flap* behind = case_.wavemaker.enabled && case_.wavemaker.back_open ? flap_ : nullptr;
+  const Flap* behind = case_.wavemaker.back_open ? flap_ : nullptr;  // flap_: null without [wavemaker]
   if (case_.domain_top_open || behind) {
     const auto n0 = static_cast<double>(sys_->fluid_count());
     auto out = std::make_unique<SprayOutlet>(case_.domain_top_open, behind, case_.wavemaker.layers,

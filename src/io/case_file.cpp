@@ -502,6 +502,16 @@ void read_time(Section& top, Case& c) {
   s.finish();
 }
 
+/// A way out of the flume (domain.top, wavemaker.back): "open" (the default) gives true, "closed"
+/// false; the message says what each means.
+bool open_or_closed(Section& s, const std::string& key, const char* open_means, const char* closed_means) {
+  const std::string v = s.str(key, "open");
+  if (v == "open") return true;
+  if (v != "closed")
+    s.fail(key, fmt::format("must be \"open\" ({}) or \"closed\" ({}) (got \"{}\")", open_means, closed_means, v));
+  return false;
+}
+
 /// [domain]: an explicit domain (min, max; else it follows from the geometry) and periodic_x.
 void read_domain(Section& top, Case& c) {
   Section s = top.sub("domain");
@@ -514,11 +524,8 @@ void read_domain(Section& top, Case& c) {
   }
   c.periodic_x = s.boolean("periodic_x", false);
   if (c.periodic_x && c.domain_auto) s.fail_section("periodic_x needs an explicit domain (min, max)");
-  const std::string top_kind = s.str("top", "open");
-  if (top_kind == "open") c.domain_top_open = true;
-  else if (top_kind == "closed") c.domain_top_open = false;
-  else s.fail("top", fmt::format("must be \"open\" (a fluid particle above the top is taken out and counted) or "
-                            "\"closed\" (it stops the run) (got \"{}\")", top_kind));
+  c.domain_top_open = open_or_closed(s, "top", "a fluid particle above the top is taken out and counted",
+                                     "it stops the run");
   c.top_out_max = s.in_range("top_out_max", 0.001, 0.0, 1.0);
   s.finish();
 }
@@ -613,11 +620,8 @@ void read_wavemaker(Section& top, Case& c) {
     w.hinge_y = s.coord("hinge_y", 0.0);
     w.height = s.in_range("height", c.flume.wall_height, 1e-3, 1e3);
     w.layers = static_cast<int>(s.integer("layers", c.flume.layers, 1, 10));
-    const std::string back = s.str("back", "open");
-    if (back == "open") w.back_open = true;
-    else if (back == "closed") w.back_open = false;
-    else s.fail("back", fmt::format("must be \"open\" (a fluid particle that gets behind the flap is taken out and "
-                                    "counted) or \"closed\" (got \"{}\")", back));
+    w.back_open = open_or_closed(s, "back", "a fluid particle that gets behind the flap is taken out and counted",
+                                 "it stays there");
   }
   s.finish();
 }
