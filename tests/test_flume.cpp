@@ -324,6 +324,35 @@ TEST(Flume, InletReleasesAboveWaterFilledAboveTheDepth) {
   }
 }
 
+// A slot whose particle would land within 0.8 dx of oil already there is skipped, and the row's
+// other particles carry its mass: one oil particle put just left of the zone [1.3, 1.7] m at the
+// inlet's height (0.03 m from the first slot, 0.8 dx = 0.04 m) takes the first row's first slot,
+// and the release is still the planned speed x width x duration, each particle within 25% of its
+// share sx x sy.
+TEST(Flume, InletCarriesTheMassOfASkippedSlot) {
+  Simulation sim(small_flume({"wavemaker.amplitude=0", "boom.speed=0.01", "slick=[{phase=\"oil\", min=[1.27, 0.6], max=[1.32, 0.65]}]"}));
+  const Particles& P = sim.system().P;
+  auto oil = [&] {
+    std::vector<std::size_t> v;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.is_fluid(i) && P.phase[i] == 1) v.push_back(i);
+    return v;
+  };
+  ASSERT_EQ(oil().size(), 1u);
+  EXPECT_NEAR(P.x[oil()[0]], 1.295, 1e-9);
+  EXPECT_NEAR(P.y[oil()[0]], 0.625, 1e-9);
+  while (sim.time() < 0.6) sim.step();
+  const double share = 850.0 * 0.05 * 0.05;  // rho0 sx sy: 8 slots of 0.05 m, 2 rows 0.05 m apart
+  const auto made = oil();
+  EXPECT_LT(made.size(), 1u + 16u) << "no slot was skipped";
+  EXPECT_NEAR(sim.inlet_mass_released(), sim.inlet_mass_planned(), 1e-9 * sim.inlet_mass_planned());
+  EXPECT_NEAR(sim.inlet_mass_planned(), 16 * share, 1e-9);
+  for (std::size_t k = 1; k < made.size(); ++k) {
+    EXPECT_GE(P.mass[made[k]], share * (1 - 1e-12));
+    EXPECT_LE(P.mass[made[k]], 1.25 * share * (1 + 1e-12));
+  }
+}
+
 TEST(Flume, AbsorberDragsOnlyInsideItsZone) {
   Simulation sim(small_flume());
   System& S = sim.system();

@@ -24,11 +24,13 @@ namespace {
 // The paper's case fig4-light, in a shallow, shorter flume to keep it cheap (the inlet does not
 // depend on the depth), with the boom parked far from the inlet; the run ends after the inlet
 // closes. summary.json's `oil_released` (oil volume m/rho0 in the flume) must be within 1% of
-// the nominal 0.4 m^2 at dx = 0.094 and 0.047. What could still make it differ: particles not
-// created because they would overlap existing ones.
-double inlet_released(double dx, const std::string& name) {
+// the nominal 0.4 m^2 at dx = 0.094 and 0.047, in both models. A slot skipped because its particle
+// would overlap oil already there has its mass carried by the row's other particles: without that
+// the consistent case released 0.3915 m^2 at dx = 0.047 (-2.1%; four slots at the zone's left edge
+// from t = 1.3 s, where oil spread beside the zone had risen to the inlet's height).
+double inlet_released(const std::string& model, double dx, const std::string& name) {
   const std::string out = vt::temp_dir(name);
-  const std::string args = "run " + vt::source("cases/paper/fig4-light.toml") + " --out " + out +
+  const std::string args = "run " + vt::source("cases/" + model + "/fig4-light.toml") + " --out " + out +
                            " --no-progress --set resolution.dx=" + std::to_string(dx) +
                            " --set flume.length=10.0 --set flume.depth=0.6 --set flume.wall_height=1.2"
                            " --set boom.x0=9.5 --set boom.speed=0.01 --set boom.skirt_length=0.2"
@@ -45,12 +47,13 @@ double inlet_released(double dx, const std::string& name) {
 
 TEST(Validation, InletReleasesTheNominalVolume) {
   const double nominal = 0.2 * 1.0 * 2.0;  // speed x width x duration of fig4-light's [inlet]
-  for (const double dx : {0.094, 0.047}) {
-    const double v = inlet_released(dx, "inlet-" + std::to_string(dx));
-    std::printf("[ inlet    ] dx = %.3f: released %.6f m^2 (nominal %.3f, %+.3f%%)\n", dx, v, nominal,
-                100.0 * (v / nominal - 1.0));
-    EXPECT_NEAR(v / nominal, 1.0, 0.01) << "dx = " << dx << ": released " << v << " m^2, nominal " << nominal;
-  }
+  for (const std::string model : {"paper", "consistent"})
+    for (const double dx : {0.094, 0.047}) {
+      const double v = inlet_released(model, dx, "inlet-" + model + "-" + std::to_string(dx));
+      std::printf("[ inlet    ] %s, dx = %.3f: released %.6f m^2 (nominal %.3f, %+.3f%%)\n", model.c_str(), dx, v,
+                  nominal, 100.0 * (v / nominal - 1.0));
+      EXPECT_NEAR(v / nominal, 1.0, 0.01) << model << ", dx = " << dx << ": released " << v << " m^2, nominal " << nominal;
+    }
 }
 
 // The oil in a snapshot (fluid particles of phase 1): its volume (sum m / rho), the

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/system.hpp"
 
@@ -33,8 +34,12 @@ void Inlet::constrain(System& S) {
 // of nx particles, each particle carrying the area sx x sy it stands for (sx = width / nx, sy =
 // speed x duration / n_rows, nx and n_rows the nearest counts of dx), so the released mass is
 // rho0 x speed x width x duration exactly, whatever the rounding. A row is made at t = 0 and
-// then each time the newest row has moved sy, n_rows rows in all.
+// then each time the newest row has moved sy, n_rows rows in all. A slot that would put its
+// particle within 0.8 dx of one already there (oil spread beside the zone and risen to y_in) is
+// skipped and its mass owed: the row's other particles carry it, each at most kMaxExtra of its
+// own mass more, and what they cannot carry passes to the next row, so the release stays nominal.
 void Inlet::emit(System& S) {
+  constexpr double kMaxExtra = 0.25;
   const double dx = dx_;
   Particles& P = S.P;
   const double y_in = def_.y >= 0 ? def_.y : still_level_ + 0.5 * dx;
@@ -48,8 +53,11 @@ void Inlet::emit(System& S) {
   if (started && S.t > def_.duration - 0.5 * sy / def_.speed) return;
   const long nx = std::max(1L, std::lround(def_.width / dx));
   const double sx = def_.width / static_cast<double>(nx);
+  const double m = rho_ * sx * sy;
   const double clash2 = (0.8 * dx) * (0.8 * dx);
+  std::vector<double> free_x;
   auto emit_row = [&](double y_new) {
+    free_x.clear();
     for (long i = 0; i < nx; ++i) {
       const double x = x0 + (static_cast<double>(i) + 0.5) * sx;
       bool clash = false;
@@ -59,10 +67,19 @@ void Inlet::emit(System& S) {
           const double rx = x - P.x[b], ry = y_new - P.y[b];
           if (rx * rx + ry * ry < clash2) clash = true;
         });
-      if (clash) continue;
-      const std::size_t k = P.add(x, y_new, 0, -def_.speed, rho_, rho_ * sx * sy, def_.phase, Kind::Fluid);
+      if (clash)
+        owed_ += m;
+      else
+        free_x.push_back(x);
+    }
+    const double n_free = static_cast<double>(free_x.size());
+    const double extra = std::min(owed_ / std::max(n_free, 1.0), kMaxExtra * m);  // 0 when nothing is owed
+    owed_ -= extra * n_free;
+    if (owed_ < 1e-12 * m) owed_ = 0;
+    for (const double x : free_x) {
+      const std::size_t k = P.add(x, y_new, 0, -def_.speed, rho_, m + extra, def_.phase, Kind::Fluid);
       P.id[k] = static_cast<std::int32_t>(S.next_id++);
-      released_ += rho_ * sx * sy;
+      released_ += m + extra;
     }
     row_y_ = y_new;
   };
@@ -74,11 +91,13 @@ void Inlet::emit(System& S) {
 void Inlet::save(ArchiveWriter& w) const {
   w.pod(released_);
   w.pod(row_y_);
+  w.pod(owed_);
 }
 
 void Inlet::load(ArchiveReader& r) {
   released_ = r.pod<double>();
   row_y_ = r.pod<double>();
+  owed_ = r.pod<double>();
 }
 
 }  // namespace boomsph

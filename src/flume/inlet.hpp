@@ -19,7 +19,8 @@ public:
   void save(ArchiveWriter& w) const override;
   void load(ArchiveReader& r) override;
 
-  /// Oil created so far (mass, kg per metre) and what the inlet creates in all.
+  /// Oil created so far (mass, kg per metre) and what the inlet creates in all (released() falls
+  /// short only by what rows too crowded to carry it still owe).
   double released() const { return released_; }
   double planned() const { return planned_; }
 
@@ -28,6 +29,7 @@ private:
   double dx_, still_level_, rho_;
   double released_ = 0, planned_ = 0;
   double row_y_ = -1e300;  // height of the newest row (-1e300: none yet)
+  double owed_ = 0;        // mass of skipped slots not yet carried by the particles made since
 };
 
 }  // namespace boomsph
