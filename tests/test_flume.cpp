@@ -565,7 +565,9 @@ TEST(CaseSets, ConsistentSetIsThePaperSetWithTheConvergingInterfaceTerms) {
     // the consistent model's (docs/validation.md, "Oil drift" and "Two-layer column")
     EXPECT_EQ(c.interface_viscosity, Model::InterfaceViscosity::Harmonic);
     EXPECT_EQ(c.interface_cp, 0.0);
-    EXPECT_EQ(c.pressure_form, Model::PressureForm::Paper);
+    // Colagrossi's pressure form: an oil particle among water feels its own buoyancy
+    // (docs/validation.md, "Interface models under shear")
+    EXPECT_EQ(c.pressure_form, Model::PressureForm::Colagrossi);
     EXPECT_EQ(p.interface_pressure, 0.0);
     EXPECT_EQ(c.interface_pressure, 0.0);
     // the paper's free-surface rule (19) alone, and the consistent model's beside it (docs/model.md §6.2)

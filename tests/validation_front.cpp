@@ -88,10 +88,10 @@ double front_speed(const std::string& name, double dx) {
 // The front of a light-oil slick 0.1 m thick (h0/H = 0.2) released against a barrier runs at
 // Shin et al.'s 0.257 m/s over t = 1-2 s. Tolerance 15%: the theory is inviscid and Boussinesq
 // (the oil is 15% lighter than the water), and the experiments behind it came within about 5%;
-// the front is read off h(x) on 0.01 m cells. Measured (2026-12-23): 0.150, 0.213 and 0.268 m/s at
-// dx = 0.02, 0.01 and 0.005 (5, 10 and 20 particles across the slick): -42%, -17%, +4%.
-// At dx = 0.005 this is a long test (10 minutes on two cores); dx = 0.01 runs in CI as a known
-// failure (CMakeLists.txt), so that a change that mends the under-resolved spreading shows.
+// the front is read off h(x) on 0.01 m cells. Measured (2026-12-25, the case's model): 0.245 and
+// 0.263 m/s at dx = 0.02 and 0.01 (5 and 10 particles across the slick): -5%, +2%; with the
+// paper's pressure form and free-surface rule alone (2026-12-23) -42%, -17% and, at 0.005, +4%.
+// At dx = 0.005 this is a long test (10 minutes on two cores); dx = 0.01 runs in CI.
 TEST(Validation, SlickSpreadsAtTheLockReleaseSpeed) {
   const double theory = lock_release_speed(kG * (1 - kRhoOil / kRhoWater), kSlickThickness, kDepth);
   EXPECT_NEAR(theory, 0.257, 0.001);
@@ -147,9 +147,10 @@ Front arrested_front(const std::string& name, double dx, double u, const std::st
 // for the measured c, and the nose at rest (drifting by less than 0.02 m/s, a tenth of the front's
 // own speed in still water). Tolerance 20%: inviscid theory against a viscous SPH front whose
 // thickness is read off h(x) on 0.01 m cells. A long test: about 19 minutes on two cores. It
-// fails (docs/validation.md, "Arrested front"): measured 2026-12-23, c = 0.346 m/s (Fr 0.40,
-// Benjamin's head 0.052 m, 5 particles), head 0.027 m, and 54% of the oil drained under the
-// barrier by 20 s.
+// fails (docs/validation.md, "Arrested front"): measured 2026-12-25 with the case's model
+// (Colagrossi's form, the consistent free surface), c = 0.344 m/s (Fr 0.40, Benjamin's head
+// 0.052 m, 5 particles), head 0.161 m, the nose at rest (+0.019 m/s), and 39% of the oil drained
+// under the barrier by 20 s.
 TEST(Validation, ArrestedFrontHasBenjaminsThickness) {
   const Front f = arrested_front("arrested-front", 0.01, 0.36);
   EXPECT_NEAR(f.head / f.benjamin, 1.0, 0.2) << "head " << f.head << " m against Benjamin's " << f.benjamin
@@ -187,11 +188,12 @@ double drainage_onset_error(const std::string& name, double lo, double hi, const
 // run's own draft D (Wilkinson 1972; Lau & Moir 1979): 0.30 m/s for the light oil behind the
 // 0.24-m barrier, 0.21 m/s for an oil of 925 kg/m^3. 0.05 m/s is the bound and a step and
 // a half of the staircase. At dx = 0.02 each takes 13 minutes on one core, so they are long tests
-// (docs/validation.md, "Drainage onset"; measured 2026-12-23):
-// - the light oil in the consistent model fails: first loss at the first step, 0.20 m/s, its
-//   slick dispersed;
-// - the 925-kg/m^3 oil in the literal model (C_p = 0.2, mu_a + mu_b) passes: first loss at
-//   0.20 m/s, by drainage, the oil at the barrier's face as thick as the draft.
+// (docs/validation.md, "Drainage onset"):
+// - the light oil in the consistent model fails (2026-12-25): first loss at 0.23 m/s by
+//   entrainment, 0.07 under the criterion; drainage from 0.29 m/s;
+// - the 925-kg/m^3 oil in the literal model (C_p = 0.2, mu_a + mu_b) passed (2026-12-23, before
+//   the case had the wall repulsion): first loss at 0.20 m/s, by drainage, the oil at the
+//   barrier's face as thick as the draft.
 TEST(Validation, DrainageOnsetAtTheDraftsFroudeNumber) {
   const double e = drainage_onset_error("drainage-onset", 0.20, 0.41, "");
   ASSERT_FALSE(std::isnan(e)) << "no loss up to 0.41 m/s";
@@ -201,7 +203,7 @@ TEST(Validation, DrainageOnsetAtTheDraftsFroudeNumber) {
 TEST(Validation, DrainageOnsetAtTheDraftsFroudeNumberHeavierOilLiteralModel) {
   const double e = drainage_onset_error("drainage-onset-925", 0.11, 0.32,
                                         " --set phases.1.rho0=925 --set physics.interface_cp=0.2"
-                                        " --set 'physics.interface_viscosity=\"sum\"'"
+                                        " --set 'physics.interface_viscosity=\"sum\"' --set 'physics.pressure_form=\"paper\"'"
                                         " --set physics.free_surface_lambda=0 --set physics.free_surface_lambda_cap=0");
   ASSERT_FALSE(std::isnan(e)) << "no loss up to 0.32 m/s";
   EXPECT_LT(std::abs(e), 0.05);
