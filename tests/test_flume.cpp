@@ -341,15 +341,17 @@ TEST(Flume, InletCarriesTheMassOfASkippedSlot) {
   ASSERT_EQ(oil().size(), 1u);
   EXPECT_NEAR(P.x[oil()[0]], 1.295, 1e-9);
   EXPECT_NEAR(P.y[oil()[0]], 0.625, 1e-9);
+  const std::int32_t slick_id = P.id[oil()[0]];  // the cell sort reorders the particles: known by id
   while (sim.time() < 0.6) sim.step();
   const double share = 850.0 * 0.05 * 0.05;  // rho0 sx sy: 8 slots of 0.05 m, 2 rows 0.05 m apart
   const auto made = oil();
   EXPECT_LT(made.size(), 1u + 16u) << "no slot was skipped";
   EXPECT_NEAR(sim.inlet_mass_released(), sim.inlet_mass_planned(), 1e-9 * sim.inlet_mass_planned());
   EXPECT_NEAR(sim.inlet_mass_planned(), 16 * share, 1e-9);
-  for (std::size_t k = 1; k < made.size(); ++k) {
-    EXPECT_GE(P.mass[made[k]], share * (1 - 1e-12));
-    EXPECT_LE(P.mass[made[k]], 1.25 * share * (1 + 1e-12));
+  for (const std::size_t i : made) {
+    if (P.id[i] == slick_id) continue;
+    EXPECT_GE(P.mass[i], share * (1 - 1e-12));
+    EXPECT_LE(P.mass[i], 1.25 * share * (1 + 1e-12));
   }
 }
 
