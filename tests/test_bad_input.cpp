@@ -57,6 +57,7 @@ const std::map<std::string, std::string> kExpected = {
     {"refine_ratio_four", "refine[0].ratio"},
     {"refine_near_wall", "within 2h"},
     {"refine_mixed_precision", "refine[0]"},
+    {"refine_two_diffusions", "refine[1].diffusion"},
     {"lambda_with_verlet", "time.scheme"},
     {"comments_only", "[resolution]"},
     {"coordinate_too_large", "fluid[0].min"},

@@ -36,6 +36,11 @@ struct Kernel {
     const double k = h / h2;
     return k * k * W(r * k);
   }
+  /// F(r) = dW/dr / r for a smoothing length h2 instead of h: (h / h2)^4 F(r h / h2).
+  double F_at(double r, double h2) const {
+    const double k = h / h2;
+    return k * k * k * k * F(r * k);
+  }
 
   /// W(r, h)
   [[gnu::always_inline]] double W(double r) const {

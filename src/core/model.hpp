@@ -94,6 +94,9 @@ struct Model {
   // variable resolution ([[refine]]): the finest spacing is dx / refine_ratio (1: one spacing).
   // dx and h() are the coarse spacing's; the time step is the finest spacing's.
   int refine_ratio = 1;
+  // the coupling's density diffusion ([[refine]] diffusion; passes.hpp couple_diffusion): delta of
+  // the Molteni-Colagrossi term between an active particle and the passive ones of its spacing
+  double refine_diffusion = 0.1;
 
   double h() const { return h_over_dx * dx; }
   double h_min() const { return h() / refine_ratio; }

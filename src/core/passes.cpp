@@ -330,6 +330,29 @@ void couple_spacings(System& S, bool velocity) {
   }
 }
 
+void couple_diffusion(System& S) {
+  Particles& P = S.P;
+  const double delta = S.model().refine_diffusion;
+  if (P.hs.empty() || !(delta > 0)) return;
+  const double period = S.grid.periodic_x ? S.grid.period : 0.0;
+  for (std::size_t a = 0; a < P.size(); ++a) {
+    if (!P.is_fluid(a)) continue;
+    for (const std::uint32_t* jp = S.nlist.begin(a); jp < S.nlist.split(a); ++jp) {
+      const std::size_t b = *jp;
+      if (P.active[a] == P.active[b] || P.hs[a] != P.hs[b] || P.phase[a] != P.phase[b]) continue;
+      double rx = P.x[a] - P.x[b];
+      if (period > 0) rx -= period * std::round(rx / period);
+      const double ry = P.y[a] - P.y[b], r2 = rx * rx + ry * ry, h = P.hs[a];
+      const double rg = S.K.F_at(std::sqrt(r2), h) * r2;  // r_ab . grad_a W_ab at h
+      if (rg == 0.0) continue;
+      // psi of a's side; b's side is -psi (the list holds each pair once)
+      const double psi = terms::density_diffusion(2.0 * delta * h * S.c0, P.rho[a], P.rho[b], rg, r2 + 0.01 * h * h);
+      if (P.active[a] != 0.0) P.drho[a] += psi * P.mass[b] / P.rho[b];
+      else P.drho[b] -= psi * P.mass[a] / P.rho[a];
+    }
+  }
+}
+
 namespace {
 // A passive particle's rate of density (velocity = false) or velocity zero: the integrator keeps
 // what couple_spacings interpolated for it.
@@ -349,6 +372,7 @@ void density_rates(System& S) {
   prepare_density(S, f);
   S.pairs = density_pass(S, f);
   finish_density(S, f);
+  couple_diffusion(S);
   hold_passive(S.P, false);
   S.times.interaction += omp_get_wtime() - t0;
 }

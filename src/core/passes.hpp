@@ -31,6 +31,14 @@ void fused_rates(System& S);
 /// or velocity (true) interpolated from the active particles of the other spacing, and its rate of
 /// it zero. Nothing without [[refine]].
 void couple_spacings(System& S, bool velocity);
+/// Variable resolution (docs/model.md §2.7): the coupling's density diffusion. To each active
+/// fluid particle's d rho/dt, the delta-SPH term (terms::density_diffusion, delta =
+/// Model::refine_diffusion, at the particle's own h) of each passive neighbour of its spacing and
+/// phase: it damps the jump between the density an active particle's continuity gives and the one
+/// interpolated for the passive particles beside it (without it the still tank's motion grows from
+/// about 2 s). Pairs of two actives or of two spacings get nothing here. Nothing without
+/// [[refine]] or with refine_diffusion = 0. One thread, in list order.
+void couple_diffusion(System& S);
 void shepard_filter(System& S);
 /// Free-surface rule (19): rho = rho0 where the kernel sum is below beta.
 void free_surface_rule(System& S);

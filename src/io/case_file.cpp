@@ -594,6 +594,11 @@ void read_refines(Section& top, Case& c) {
     if (c.particle_shifting > 0) s.fail_section("does not work with physics.particle_shifting yet");
     if (c.jitter > 0) s.fail_section("does not work with resolution.jitter yet");
     if (c.scheme == Model::Scheme::Verlet) s.fail_section("works with time.scheme = \"position_verlet\" only");
+    const double diffusion = s.in_range("diffusion", 0.1, 0.0, 1.0);
+    if (!c.refines.empty() && diffusion != c.refine_diffusion)
+      s.fail("diffusion", fmt::format("must be the same in every [[refine]] box (the first has {:g}): the two "
+                                      "spacings have one coupling", c.refine_diffusion));
+    c.refine_diffusion = diffusion;
     c.refine_ratio = 2;
     c.refines.push_back(r);
     s.finish();

@@ -116,5 +116,63 @@ TEST(Refine, ForcePassWithOwnSmoothingLengthsScalesWithTheLattice) {
   }
 }
 
+// The coupling's density diffusion (couple_diffusion) is the delta-SPH term of the pair pass,
+// restricted to an active particle's passive neighbours of its spacing, at their own h: on the
+// lattice of half the spacing at rest, the left half active at 1000 kg/m^3 and the right half
+// passive at 1002 (so the only density differences are across the edge), d rho/dt with
+// refine_diffusion = 0.1 and no delta-SPH equals d rho/dt with delta_sph = 0.1 and no coupling
+// term, particle by particle; it is positive within a support of the edge (density flows from
+// the denser passive side) and zero beyond, and the passive particles' rates stay zero.
+TEST(Refine, CouplingDiffusionIsTheDeltaTermOfThePassiveNeighbours) {
+  const double dx = 0.02;
+  Model m = testing::water_model(dx);
+  m.refine_ratio = 2;
+  auto build = [&](double delta_sph, double refine_diffusion) {
+    Model mm = m;
+    mm.delta_sph = delta_sph;
+    mm.refine_diffusion = refine_diffusion;
+    Particles fine = testing::lattice(30, 30, 0.5 * dx, false);
+    fine.enable_variable_h(m.h());
+    for (std::size_t i = 0; i < fine.size(); ++i) {
+      fine.hs[i] = 0.5 * m.h();
+      const bool passive = fine.x[i] > 0.15;
+      fine.active[i] = passive ? 0.0 : 1.0;
+      fine.rho[i] = passive ? 1002.0 : 1000.0;
+    }
+    auto S = testing::make_system(mm, std::move(fine), 0.5, 20.0);
+    neighbour_search(*S);
+    density_rates(*S);
+    std::vector<double> out(S->P.size());
+    for (std::size_t i = 0; i < S->P.size(); ++i) out[static_cast<std::size_t>(S->P.id[i])] = S->P.drho[i];
+    std::vector<double> x(S->P.size());
+    for (std::size_t i = 0; i < S->P.size(); ++i) x[static_cast<std::size_t>(S->P.id[i])] = S->P.x[i];
+    return std::make_pair(out, x);
+  };
+  const auto [pair_term, x] = build(0.1, 0.0);
+  const auto [coupling, x2] = build(0.0, 0.1);
+  const auto [none, x3] = build(0.0, 0.0);
+  const double h = 0.5 * m.h();
+  double largest = 0;
+  int near = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    EXPECT_EQ(none[k], 0.0) << "at rest with neither term, particle " << k;
+    if (x[k] > 0.15) {
+      EXPECT_EQ(coupling[k], 0.0) << "a passive particle's rate, particle " << k;
+      continue;
+    }
+    EXPECT_NEAR(coupling[k], pair_term[k], 1e-12 * std::abs(pair_term[k]) + 1e-15) << k;
+    if (0.15 - x[k] < 2 * h - 0.25 * dx) {
+      EXPECT_GT(coupling[k], 0.0) << "within a support of the passive side, particle " << k;
+      ++near;
+    }
+    if (0.15 - x[k] > 2 * h) {
+      EXPECT_EQ(coupling[k], 0.0) << "beyond a support, particle " << k;
+    }
+    largest = std::max(largest, coupling[k]);
+  }
+  EXPECT_GT(near, 30);
+  EXPECT_GT(largest, 1.0) << "kg/m^3/s";
+}
+
 }  // namespace
 }  // namespace boomsph
