@@ -23,6 +23,7 @@
 #include "flume/oil.hpp"
 #include "flume/oil_fields.hpp"
 #include "flume/simulation.hpp"
+#include "flume/refine_roles.hpp"
 #include "flume/spray_outlet.hpp"
 #include "io/case_file.hpp"
 #include "io/checkpoint.hpp"
@@ -317,6 +318,14 @@ json summary_json(const Simulation& sim, const OilTracker& oil, const RunState& 
       j["flap_out_oil"] = k.oil;
       j["flap_out_oil_volume"] = k.oil_volume;
     }
+  }
+  if (const RefineRoles* r = sim.refine_roles()) {
+    // the [[refine]] boxes' role changes and the particles taken out past their passive layers
+    const RoleChanges& t = r->total();
+    j["refine_activated"] = t.activated;
+    j["refine_deactivated"] = t.deactivated;
+    j["refine_removed"] = t.removed;
+    j["refine_removed_mass"] = t.removed_mass;
   }
   if (const Current* k = sim.current()) {
     j["current_target"] = k->target(sim.time());

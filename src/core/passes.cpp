@@ -284,7 +284,7 @@ void couple_spacings(System& S, bool velocity) {
   // weighted field times (1, dx, dy), 3 a field
   const std::size_t nf = velocity ? 2 : 1, K = 6 + 3 * nf;
   std::vector<double> acc(n * K, 0.0);
-  const double period = S.grid.periodic_x ? S.grid.period : 0.0;
+  const double period = S.grid.periodic_x ? S.grid.period : 0.0, support2 = S.K.support() * S.K.support();
   for (std::size_t a = 0; a < n; ++a) {
     if (!P.is_fluid(a)) continue;
     for (const std::uint32_t* jp = S.nlist.begin(a); jp < S.nlist.split(a); ++jp) {
@@ -293,8 +293,9 @@ void couple_spacings(System& S, bool velocity) {
       const std::size_t to = P.active[a] == 0.0 ? a : j, from = to == a ? j : a;
       double rx = P.x[from] - P.x[to];
       if (period > 0) rx -= period * std::round(rx / period);
-      const double ry = P.y[from] - P.y[to];
-      const double w = S.K.W(std::hypot(rx, ry));
+      const double ry = P.y[from] - P.y[to], r2 = rx * rx + ry * ry;
+      if (r2 >= support2) continue;
+      const double w = S.K.W(std::sqrt(r2));
       if (w <= 0) continue;
       const double vw = P.mass[from] / P.rho[from] * w;
       double* m = acc.data() + to * K;
@@ -343,6 +344,7 @@ void couple_diffusion(System& S) {
       double rx = P.x[a] - P.x[b];
       if (period > 0) rx -= period * std::round(rx / period);
       const double ry = P.y[a] - P.y[b], r2 = rx * rx + ry * ry, h = P.hs[a];
+      if (r2 >= 4.0 * h * h) continue;                     // beyond the support at h
       const double rg = S.K.F_at(std::sqrt(r2), h) * r2;  // r_ab . grad_a W_ab at h
       if (rg == 0.0) continue;
       // psi of a's side; b's side is -psi (the list holds each pair once)

@@ -1,5 +1,7 @@
 #include "core/refine.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace boomsph {
@@ -32,6 +34,40 @@ void split_particle(Particles& P, std::size_t i, double dx_i) {
   P.y[i] = y + off[0][1];
   P.mass[i] = m;
   P.hs[i] = h;
+}
+
+double refine_edge_distance(const std::vector<RefineBox>& boxes, double x, double y) {
+  double best = HUGE_VAL;
+  for (const RefineBox& r : boxes) {
+    const double ex = std::max(r.x0 - x, x - r.x1), ey = std::max(r.y0 - y, y - r.y1);
+    const double d = (ex < 0 && ey < 0) ? std::max(ex, ey) : std::hypot(std::max(ex, 0.0), std::max(ey, 0.0));
+    best = std::min(best, d);
+  }
+  return best;
+}
+
+RoleChanges assign_roles(Particles& P, const std::vector<RefineBox>& boxes, double h, double dx,
+                         std::vector<std::uint8_t>& drop) {
+  if (!P.variable_h()) throw std::logic_error("assign_roles: the particles have no smoothing lengths");
+  const RoleBands b = RoleBands::of(h, dx);
+  RoleChanges c;
+  drop.assign(P.size(), 0);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i)) continue;
+    const double d = refine_edge_distance(boxes, P.x[i], P.y[i]);
+    const bool fine = P.hs[i] < h;
+    if (fine ? d > b.fine_drop : -d > b.coarse_drop) {
+      drop[i] = 1;
+      ++c.removed;
+      c.removed_mass += P.mass[i];
+      continue;
+    }
+    const double role = (fine ? d < 0 : d >= 0) ? 1.0 : 0.0;
+    if (role == P.active[i]) continue;
+    ++(role == 1.0 ? c.activated : c.deactivated);
+    P.active[i] = role;
+  }
+  return c;
 }
 
 }  // namespace boomsph

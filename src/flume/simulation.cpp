@@ -22,6 +22,7 @@
 #include "flume/geometry.hpp"
 #include "flume/inlet.hpp"
 #include "flume/oil.hpp"
+#include "flume/refine_roles.hpp"
 #include "flume/spray_outlet.hpp"
 
 namespace boomsph {
@@ -353,6 +354,7 @@ void hydrostatic_init(const Case& c, Particles& P, double c0, double still_level
 /// of the edge, and those passive neighbours a whole neighbourhood of their own (a correction
 /// matrix and a kernel sum as in the bulk; with one support they were one-sided, and the still
 /// tank's motion grew).
+/// During the run the roles follow the particles (RefineRoles, core/refine.hpp assign_roles).
 /// With the hydrostatic start each fine particle takes the density of its own depth,
 /// rho_parent - rho0 g (y - y_parent) / c^2, and the mass rho (dx / 2)^2 (the four together keep the
 /// parent's mass). Stage 1 keeps the walls and bodies at one spacing: a solid particle within 2h of
@@ -371,16 +373,9 @@ void refine_fluid(const Case& c, Particles& P, double c0) {
   P.enable_variable_h(h);
   const double g = -c.gravity[1];
   const bool hydro = c.hydrostatic_init && g > 0;
-  // the distance from (x, y) to the nearest box's edge, negative inside a box
-  auto edge_distance = [&](double x, double y) {
-    double best = 1e300;
-    for (const auto& r : c.refines) {
-      const double ex = std::max(r.min[0] - x, x - r.max[0]), ey = std::max(r.min[1] - y, y - r.max[1]);
-      const double d = (ex < 0 && ey < 0) ? std::max(ex, ey) : std::hypot(std::max(ex, 0.0), std::max(ey, 0.0));
-      best = std::min(best, d);
-    }
-    return best;
-  };
+  std::vector<RefineBox> boxes;
+  for (const auto& r : c.refines) boxes.push_back({r.min[0], r.min[1], r.max[0], r.max[1]});
+  const RoleBands bands = RoleBands::of(h, dx);
   auto split_into_fine = [&](std::size_t i, bool active) {
     const double yp = P.y[i], rp = P.rho[i];
     const double r0 = c.phases[static_cast<std::size_t>(P.phase[i])].rho0;
@@ -398,12 +393,12 @@ void refine_fluid(const Case& c, Particles& P, double c0) {
   std::vector<std::uint8_t> drop(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!P.is_fluid(i)) continue;
-    const double d = edge_distance(P.x[i], P.y[i]);
+    const double d = refine_edge_distance(boxes, P.x[i], P.y[i]);
     if (d < 0) {
       split_into_fine(i, true);
-      if (-d < 4 * h) P.active[i] = 0.0;
+      if (-d < bands.coarse_band) P.active[i] = 0.0;
       else drop[i] = 1;
-    } else if (d < 2 * h + 0.5 * dx) {  // 4 h_fine + dx / 2
+    } else if (d < bands.fine_band) {
       split_into_fine(i, false);
     }
   }
@@ -549,6 +544,13 @@ Simulation::Simulation(const Case& c) : case_(c), oil_x_source_min_(oil_source_x
     sys_->add(std::move(in));
   }
   if (case_.absorber.enabled) sys_->add(std::make_unique<Absorber>(case_.absorber));
+  if (!case_.refines.empty()) {
+    std::vector<RefineBox> boxes;
+    for (const auto& r : case_.refines) boxes.push_back({r.min[0], r.min[1], r.max[0], r.max[1]});
+    auto roles = std::make_unique<RefineRoles>(std::move(boxes), case_.h(), dx);
+    refine_roles_ = roles.get();
+    sys_->add(std::move(roles));
+  }
   if (case_.current.enabled) {
     auto cur = std::make_unique<Current>(case_.current, case_.carrier_phase(), boom_);
     current_ = cur.get();

@@ -18,6 +18,7 @@ class Current;
 class Flap;
 class Inlet;
 class OilSink;
+class RefineRoles;
 class SprayOutlet;
 
 class Simulation {
@@ -67,6 +68,8 @@ public:
   /// What left as spray through the domain's open top (domain.top) and over the wave maker
   /// (wavemaker.back); null when both are closed.
   const SprayOutlet* spray_outlet() const { return spray_; }
+  /// The role changes at the [[refine]] boxes (null without a box).
+  const RefineRoles* refine_roles() const { return refine_roles_; }
   /// Oil taken out by the sink so far: mass (kg per metre) and volume (m^2 per metre).
   double oil_removed_mass() const;
   double oil_removed_volume() const;
@@ -98,6 +101,7 @@ private:
   Current* current_ = nullptr;
   OilSink* sink_ = nullptr;
   SprayOutlet* spray_ = nullptr;
+  RefineRoles* refine_roles_ = nullptr;
   double oil_x_source_min_ = 0;  // oil_source_x_min of the case, for the contact test in step()
 };
 

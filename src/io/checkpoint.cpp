@@ -18,8 +18,9 @@ namespace {
 // 06: the bodies' accelerations and the boom's force impulses; 07: the boom's speed-rise start
 // after its impulses, in every case, and the current's controller and oil sink; 08: the open top's
 // counts (domain.top); 09: the spray outlet's, over the top and behind the flap (wavemaker.back); 10: the inlet's owed mass;
-// 11: each particle's smoothing length ([[refine]]; empty without)
-constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '1', '1'};
+// 11: each particle's smoothing length ([[refine]]; empty without); 12: the refine boxes' role
+// counts (RefineRoles)
+constexpr char kMagic[8] = {'B', 'S', 'P', 'H', 'C', 'K', '1', '2'};
 }  // namespace
 
 void write_checkpoint(const std::string& dir, const Simulation& sim, const OilTracker& oil, const RunState& st,

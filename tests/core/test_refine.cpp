@@ -116,6 +116,57 @@ TEST(Refine, ForcePassWithOwnSmoothingLengthsScalesWithTheLattice) {
   }
 }
 
+TEST(Refine, EdgeDistanceIsNegativeInsideAndEuclideanPastACorner) {
+  const std::vector<RefineBox> boxes{{0.0, 0.0, 1.0, 1.0}, {3.0, 0.0, 4.0, 1.0}};
+  EXPECT_DOUBLE_EQ(refine_edge_distance(boxes, 0.5, 0.9), -0.1);
+  EXPECT_DOUBLE_EQ(refine_edge_distance(boxes, 1.2, 0.5), 0.2);
+  EXPECT_DOUBLE_EQ(refine_edge_distance(boxes, 1.3, 1.4), 0.5) << "past the corner (1, 1): a 0.3-0.4-0.5 triangle";
+  EXPECT_DOUBLE_EQ(refine_edge_distance(boxes, 2.6, 0.5), 0.4) << "the nearer box's edge";
+}
+
+// A particle's role follows where it is: each particle below is placed on one side of one band
+// of RoleBands::of(h, dx) (docs/model.md §2.7) and given the wrong role or the right one.
+TEST(Refine, RolesFollowThePositionAndParticlesPastTheirLayerAreTakenOut) {
+  const double dx = 0.02, h = 0.026;
+  const RoleBands b = RoleBands::of(h, dx);
+  const std::vector<RefineBox> box{{0.0, 0.0, 1.0, 1.0}};
+  Particles P;
+  auto add = [&](double x, double fine, double active) {
+    P.add(x, 0.5, 0, 0, 1000.0, fine ? 0.1 : 0.4, 0, Kind::Fluid);
+    P.hs.back() = fine ? 0.5 * h : h;
+    P.active.back() = active;
+  };
+  P.enable_variable_h(h);
+  add(0.99, true, 0.0);                     // 0: fine, passive, inside: turns active
+  add(1.01, true, 1.0);                     // 1: fine, active, outside: turns passive
+  add(1.0 + b.fine_drop - 1e-3, true, 0.0);  // 2: fine, passive, just inside its drop distance: stays
+  add(1.0 + b.fine_drop + 1e-3, true, 0.0);  // 3: fine, past it: taken out
+  add(1.01, false, 0.0);                    // 4: coarse, passive, outside: turns active
+  add(0.99, false, 1.0);                    // 5: coarse, active, inside: turns passive
+  add(1.0 - b.coarse_drop + 1e-3, false, 0.0);  // 6: coarse, passive, just short of its drop depth: stays
+  add(1.0 - b.coarse_drop - 1e-3, false, 0.0);  // 7: coarse, deeper: taken out
+  P.add(0.5, 0.5, 0, 0, 1000.0, 0.4, 0, Kind::Wall);  // 8: a wall particle inside: untouched
+  ASSERT_EQ(P.hs.size(), P.size());
+  std::vector<std::uint8_t> drop;
+  const RoleChanges c = assign_roles(P, box, h, dx, drop);
+  const std::vector<double> role{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const std::vector<std::uint8_t> out{0, 0, 0, 1, 0, 0, 0, 1, 0};
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!out[i]) {
+      EXPECT_EQ(P.active[i], role[i]) << "particle " << i;
+    }
+    EXPECT_EQ(drop[i], out[i]) << "particle " << i;
+  }
+  EXPECT_EQ(c.activated, 2);
+  EXPECT_EQ(c.deactivated, 2);
+  EXPECT_EQ(c.removed, 2);
+  EXPECT_DOUBLE_EQ(c.removed_mass, 0.5);
+  // a second call changes nothing but takes out the same two again (they are still there)
+  const RoleChanges again = assign_roles(P, box, h, dx, drop);
+  EXPECT_EQ(again.activated + again.deactivated, 0);
+  EXPECT_EQ(again.removed, 2);
+}
+
 // The coupling's density diffusion (couple_diffusion) is the delta-SPH term of the pair pass,
 // restricted to an active particle's passive neighbours of its spacing, at their own h: on the
 // lattice of half the spacing at rest, the left half active at 1000 kg/m^3 and the right half
