@@ -159,7 +159,8 @@ if(BOOMSPH_VALIDATION AND NOT BOOMSPH_SANITIZE)
       Validation.ArrestedFrontHasBenjaminsThickness  # dx = 0.01: 19 minutes on two cores; fails
       Validation.DrainageOnsetAtTheDraftsFroudeNumber  # dx = 0.02: 13 minutes on one core; fails
       Validation.DrainageOnsetAtTheDraftsFroudeNumberHeavierOilLiteralModel # passes; 6 minutes on two cores
-      Refine.HydrostaticTankWithAFineBoxFiveSecondsNoDrift)  # fails: the motion grows after 2 s; 12 minutes on one core
+      Validation.WaveThroughAFineBoxKeepsItsHeight  # fails: the refined run goes unstable at 7 s; 3 minutes on one core
+      Refine.HydrostaticTankWithAFineBoxFiveSecondsNoDrift)  # fails the drift bound (9 mm; the uniform tank 5 mm); 8 minutes on one core
 endif()
 
 if(BOOMSPH_BENCH AND NOT BOOMSPH_SANITIZE)

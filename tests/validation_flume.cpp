@@ -179,9 +179,10 @@ struct WaveResult {
 WaveResult wave_analysis(const vt::Csv& csv, double T, double t0, int periods);
 
 // The gauges' records of wavemaker.toml at period T up to time `end`, with the given overrides.
-vt::Csv wavemaker_series(double T, double end, const std::vector<std::string>& extra, const std::string& name) {
+vt::Csv wavemaker_series(double T, double end, const std::vector<std::string>& extra, const std::string& name,
+                         const std::string& case_file = "cases/validation/wavemaker.toml") {
   const std::string out = vt::temp_dir(name);
-  std::string args = "run " + vt::source("cases/validation/wavemaker.toml") + " --out " + out +
+  std::string args = "run " + vt::source(case_file) + " --out " + out +
                      " --no-progress --set wavemaker.period=" + std::to_string(T) +
                      " --set time.end=" + std::to_string(end);
   for (const auto& e : extra) args += " --set " + e;
@@ -192,8 +193,8 @@ vt::Csv wavemaker_series(double T, double end, const std::vector<std::string>& e
 }
 
 WaveResult wavemaker_run(double T, double t0, int periods, const std::vector<std::string>& extra,
-                         const std::string& name) {
-  return wave_analysis(wavemaker_series(T, t0 + periods * T + 0.05, extra, name), T, t0, periods);
+                         const std::string& name, const std::string& case_file = "cases/validation/wavemaker.toml") {
+  return wave_analysis(wavemaker_series(T, t0 + periods * T + 0.05, extra, name, case_file), T, t0, periods);
 }
 
 WaveResult wave_analysis(const vt::Csv& csv, double T, double t0, int periods) {
@@ -278,6 +279,26 @@ void check_wave_height(double T, double t0) {
 
 TEST(Validation, WaveMakerHeightPeriod2s) { check_wave_height(2.0, 7.0); }
 TEST(Validation, WaveMakerHeightPeriod2p5s) { check_wave_height(2.5, 5.0); }
+
+// Variable resolution (issue 31's check): the same wave through a fixed box of half the spacing
+// (cases/validation/wavemaker-refine.toml, 2 < x < 4 m, from 1 m below the surface to above it):
+// its height at each gauge beyond the box (5-8 m), the mean (max - min) over two periods from
+// 7 s, within 3% of the run without the box. Long (about 3 minutes on one core); it fails today:
+// the refined run goes unstable at about 7 s (docs/validation.md, "Variable resolution").
+TEST(Validation, WaveThroughAFineBoxKeepsItsHeight) {
+  const double T = 2.0, t0 = 7.0;
+  const double end = t0 + 2 * T + 0.05;
+  const WaveResult u = wavemaker_run(T, t0, 2, {"physics.sound_speed=50.0"}, "wave-uniform");
+  const vt::Csv csv = wavemaker_series(T, end, {"physics.sound_speed=50.0"}, "wave-refine",
+                                       "cases/validation/wavemaker-refine.toml");
+  ASSERT_FALSE(csv.rows.empty());
+  ASSERT_GE(csv.rows.back()[0], end - 0.01) << "the run with the box stopped at t = " << csv.rows.back()[0] << " s";
+  const WaveResult r = wave_analysis(csv, T, t0, 2);
+  ASSERT_EQ(u.H_gauge.size(), 5u);
+  ASSERT_EQ(r.H_gauge.size(), 5u);
+  for (std::size_t i = 1; i < 5; ++i)
+    EXPECT_NEAR(r.H_gauge[i] / u.H_gauge[i], 1.0, 0.03) << "the gauge at " << 4 + i << " m";
+}
 
 // The porous absorber (24)-(26): reflected amplitude below 10% of the incident one, by the
 // separation above (least squares over gauges 4-8 m) and by the envelope, Kr = (Hmax - Hmin) /
