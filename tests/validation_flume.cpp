@@ -193,8 +193,8 @@ vt::Csv wavemaker_series(double T, double end, const std::vector<std::string>& e
 }
 
 WaveResult wavemaker_run(double T, double t0, int periods, const std::vector<std::string>& extra,
-                         const std::string& name, const std::string& case_file = "cases/validation/wavemaker.toml") {
-  return wave_analysis(wavemaker_series(T, t0 + periods * T + 0.05, extra, name, case_file), T, t0, periods);
+                         const std::string& name) {
+  return wave_analysis(wavemaker_series(T, t0 + periods * T + 0.05, extra, name), T, t0, periods);
 }
 
 WaveResult wave_analysis(const vt::Csv& csv, double T, double t0, int periods) {
@@ -283,8 +283,8 @@ TEST(Validation, WaveMakerHeightPeriod2p5s) { check_wave_height(2.5, 5.0); }
 // Variable resolution (issue 31's check): the same wave through a fixed box of half the spacing
 // (cases/validation/wavemaker-refine.toml, 2 < x < 4 m, from 1 m below the surface to above it):
 // its height at each gauge beyond the box (5-8 m), the mean (max - min) over two periods from
-// 7 s, within 3% of the run without the box. Long (about 3 minutes on one core); it fails today:
-// the refined run goes unstable at about 7 s (docs/validation.md, "Variable resolution").
+// 7 s, within 3% of the run without the box. Long (1-3 minutes on one core); it fails today:
+// the refined run goes unstable before 7 s (docs/validation.md, "Variable resolution").
 TEST(Validation, WaveThroughAFineBoxKeepsItsHeight) {
   const double T = 2.0, t0 = 7.0;
   const double end = t0 + 2 * T + 0.05;

@@ -359,6 +359,13 @@ void hydrostatic_init(const Case& c, Particles& P, double c0, double still_level
 /// rho_parent - rho0 g (y - y_parent) / c^2, and the mass rho (dx / 2)^2 (the four together keep the
 /// parent's mass). Stage 1 keeps the walls and bodies at one spacing: a solid particle within 2h of
 /// a box is refused.
+/// The case's [[refine]] boxes as core/refine.hpp has them.
+std::vector<RefineBox> refine_boxes(const Case& c) {
+  std::vector<RefineBox> boxes;
+  for (const auto& r : c.refines) boxes.push_back({r.min[0], r.min[1], r.max[0], r.max[1]});
+  return boxes;
+}
+
 void refine_fluid(const Case& c, Particles& P, double c0) {
   if (c.refines.empty()) return;
   const double h = c.h(), dx = c.dx;
@@ -373,8 +380,7 @@ void refine_fluid(const Case& c, Particles& P, double c0) {
   P.enable_variable_h(h);
   const double g = -c.gravity[1];
   const bool hydro = c.hydrostatic_init && g > 0;
-  std::vector<RefineBox> boxes;
-  for (const auto& r : c.refines) boxes.push_back({r.min[0], r.min[1], r.max[0], r.max[1]});
+  const std::vector<RefineBox> boxes = refine_boxes(c);
   const RoleBands bands = RoleBands::of(h, dx);
   auto split_into_fine = [&](std::size_t i, bool active) {
     const double yp = P.y[i], rp = P.rho[i];
@@ -545,9 +551,7 @@ Simulation::Simulation(const Case& c) : case_(c), oil_x_source_min_(oil_source_x
   }
   if (case_.absorber.enabled) sys_->add(std::make_unique<Absorber>(case_.absorber));
   if (!case_.refines.empty()) {
-    std::vector<RefineBox> boxes;
-    for (const auto& r : case_.refines) boxes.push_back({r.min[0], r.min[1], r.max[0], r.max[1]});
-    auto roles = std::make_unique<RefineRoles>(std::move(boxes), case_.h(), dx);
+    auto roles = std::make_unique<RefineRoles>(refine_boxes(case_), case_.h(), dx);
     refine_roles_ = roles.get();
     sys_->add(std::move(roles));
   }
